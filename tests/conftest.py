@@ -1,0 +1,66 @@
+"""Shared helpers for granularFoam's tests.
+
+The tests drive real OpenFOAM cases.  They need the environment of
+``etc/bashrc`` (``./Alltest`` sources it) and a built project (``./Allwmake``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+CASES = Path(__file__).resolve().parent / "cases"
+
+
+def _require_environment() -> None:
+    if "WM_PROJECT_DIR" not in os.environ or "GRANULARFOAM_DIR" not in os.environ:
+        pytest.exit("source etc/bashrc first (or run ./Alltest)", returncode=2)
+
+
+_require_environment()
+
+
+def foam(args: list[str] | str, cwd: Path, log: str | None = None,
+         check: bool = True, timeout: float = 900) -> subprocess.CompletedProcess:
+    """Run an OpenFOAM command in ``cwd``; keep its output in ``cwd/log.<name>``.
+
+    On failure (non-zero exit, when ``check``) the test fails with the log tail.
+    """
+    if isinstance(args, str):
+        args = args.split()
+    name = log or f"log.{Path(args[0]).name}"
+    proc = subprocess.run(args, cwd=cwd, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, timeout=timeout)
+    (Path(cwd) / name).write_text(proc.stdout)
+    if check and proc.returncode != 0:
+        tail = "\n".join(proc.stdout.splitlines()[-40:])
+        pytest.fail(f"{' '.join(args)} failed in {cwd} (exit {proc.returncode}):\n{tail}")
+    return proc
+
+
+def copy_case(name: str, dest: Path) -> Path:
+    """Copy tests/cases/<name> to ``dest`` and return the case folder."""
+    target = Path(dest) / name
+    shutil.copytree(CASES / name, target)
+    return target
+
+
+def mpirun(np: int, args: list[str] | str, cwd: Path, log: str | None = None,
+           check: bool = True, timeout: float = 900) -> subprocess.CompletedProcess:
+    """Run ``args`` on ``np`` MPI ranks with ``-parallel``."""
+    if isinstance(args, str):
+        args = args.split()
+    return foam(["mpirun", "-np", str(np), "--oversubscribe", *args, "-parallel"],
+                cwd, log=log or f"log.{Path(args[0]).name}.parallel",
+                check=check, timeout=timeout)
+
+
+@pytest.fixture
+def case_dir(tmp_path: Path):
+    """A fresh folder for a test case."""
+    return tmp_path
