@@ -1,0 +1,177 @@
+// -checkOperators: exactness of the finite-volume operators on this mesh,
+// compiled into this binary.  ../shared/PLATFORM.md records that gcc 12 at -O3
+// miscompiled fvc::reconstruct against the v1912 headers (up to 21% off for a
+// uniform field), so the check runs on the solver's own binary and the case's
+// own mesh.  Each "required" check is exact to round-off for the field used
+// on any mesh with planar faces; "info" checks are exact only on special
+// meshes (orthogonal, uniform) and are reported for reference.
+{
+    const scalar tol = 1e-9;
+    bool allOk = true;
+
+    const vector b(0.3, -0.7, 1.1);                 // uniform vector / gradient
+    const tensor B(0.2, -0.1, 0.4, 0.3, 0.5, -0.2, 0.1, 0.6, -0.3);
+    const scalar a = 2.5;
+
+    const volVectorField& C = mesh.C();
+    const surfaceVectorField& Cf = mesh.Cf();
+    const surfaceVectorField& Sf = mesh.Sf();
+
+    // Characteristic length for relative errors
+    const boundBox& bb = mesh.bounds();
+    const scalar L = max(bb.mag(), SMALL);
+
+    auto report = [&](const word& name, const word& kind, scalar err)
+    {
+        const bool ok = (kind != "required") || (err < tol);
+        if (!ok) allOk = false;
+        Info<< "    " << setw(36) << name.c_str() << setw(10) << kind.c_str()
+            << setw(14) << err << "  " << (ok ? "ok" : "FAILED") << nl;
+    };
+
+    Info<< nl << "Operator exactness on mesh " << mesh.name()
+        << " (" << returnReduce(mesh.nCells(), sumOp<label>()) << " cells)"
+        << nl << "    " << setw(36) << "operator" << setw(10) << "kind"
+        << setw(14) << "max rel err" << nl;
+
+    // Linear fields as vol fields with exact (calculated) boundary values
+    volScalarField fLin
+    (
+        IOobject("fLin", runTime.timeName(), mesh),
+        a + (b & C)
+    );
+    volScalarField fQuad
+    (
+        IOobject("fQuad", runTime.timeName(), mesh),
+        sqr(C.component(vector::X)) + sqr(C.component(vector::Y))
+      + sqr(C.component(vector::Z))
+    );
+
+    // 1. reconstruct of the flux of a uniform vector returns the vector
+    {
+        const surfaceScalarField phiB(Sf & b);
+        const volVectorField r(fvc::reconstruct(phiB));
+        report
+        (
+            "reconstruct(b & Sf) = b", "required",
+            gMax(mag(r.primitiveField() - b)())/mag(b)
+        );
+    }
+
+    // 2. Gauss divergence of the exact flux of a linear vector field = tr(B)
+    {
+        const surfaceScalarField phiLin(Sf & ((B & Cf) + b));
+        const volScalarField d(fvc::div(phiLin));
+        report
+        (
+            "div((B.x + b) & Sf) = tr(B)", "required",
+            gMax(mag(d.primitiveField() - tr(B))())/mag(B)
+        );
+    }
+
+    // 3. Gauss gradient of exact face values of a linear field = b
+    {
+        const surfaceScalarField fLinf(a + (b & Cf));
+        const volVectorField g(fvc::grad(fLinf));
+        report
+        (
+            "grad(a + b.x at faces) = b", "required",
+            gMax(mag(g.primitiveField() - b)())/mag(b)
+        );
+    }
+
+    // 4. least-squares gradient of a linear vol field = b
+    {
+        tmp<fv::gradScheme<scalar>> lsq
+        (
+            fv::gradScheme<scalar>::New(mesh, IStringStream("leastSquares")())
+        );
+        const volVectorField g(lsq().grad(fLin, "grad(fLin)"));
+        report
+        (
+            "leastSquares grad(a + b.x) = b", "required",
+            gMax(mag(g.primitiveField() - b)())/mag(b)
+        );
+    }
+
+    // 5. snGrad of a linear field with the non-orthogonal correction that
+    //    correctedSnGrad applies, given the exact gradient: = b.n
+    {
+        const surfaceScalarField& nonOrthDelta = mesh.nonOrthDeltaCoeffs();
+        const surfaceVectorField& corrVec = mesh.nonOrthCorrectionVectors();
+        const labelUList& own = mesh.owner();
+        const labelUList& nei = mesh.neighbour();
+
+        scalar errCorr = 0, errOrth = 0;
+        forAll(nei, facei)
+        {
+            const vector n = Sf[facei]/mag(Sf[facei]);
+            const scalar exact = b & n;
+            const scalar sn =
+                nonOrthDelta[facei]*(fLin[nei[facei]] - fLin[own[facei]])
+              + (corrVec[facei] & b);
+            errCorr = max(errCorr, mag(sn - exact)/mag(b));
+
+            // Plain snGrad on orthogonal faces
+            const vector d = C[nei[facei]] - C[own[facei]];
+            if (mag(n ^ d) < 1e-12*mag(d))
+            {
+                const scalar snU =
+                    mesh.deltaCoeffs()[facei]
+                   *(fLin[nei[facei]] - fLin[own[facei]]);
+                errOrth = max(errOrth, mag(snU - exact)/mag(b));
+            }
+        }
+        reduce(errCorr, maxOp<scalar>());
+        reduce(errOrth, maxOp<scalar>());
+        report("snGrad(a + b.x) corrected = b.n", "required", errCorr);
+        report("snGrad(a + b.x) orthogonal faces", "required", errOrth);
+    }
+
+    // 6. fvc::snGrad with the case's scheme (info: exact where corrected
+    //    uses an exact gradient, or on orthogonal meshes)
+    {
+        const surfaceScalarField sn(fvc::snGrad(fLin));
+        const surfaceScalarField exact((Sf/mesh.magSf()) & b);
+        report
+        (
+            "fvc::snGrad(a + b.x) (case scheme)", "info",
+            gMax(mag(sn.primitiveField() - exact.primitiveField())())/mag(b)
+        );
+    }
+
+    // 7. grad with the case's scheme (info: Gauss linear is exact for linear
+    //    fields only where linear interpolation is, e.g. uniform meshes)
+    {
+        const volVectorField g(fvc::grad(fLin));
+        report
+        (
+            "fvc::grad(a + b.x) (case scheme)", "info",
+            gMax(mag(g.primitiveField() - b)())/mag(b)
+        );
+    }
+
+    // 8. laplacian of |x|^2 = 6 (3-D) with the case's scheme (info)
+    {
+        const volScalarField lap(fvc::laplacian(fQuad));
+        scalar nDims = 0;
+        const Vector<label>& dirs = mesh.geometricD();
+        for (direction d = 0; d < vector::nComponents; ++d)
+        {
+            if (dirs[d] == 1) nDims += 2;
+        }
+        // On wedge/2-D meshes the empty direction does not count
+        report
+        (
+            "fvc::laplacian(|x|^2) (case scheme)", "info",
+            gMax(mag(lap.primitiveField() - 6.0)())/6.0
+        );
+        (void)nDims;
+    }
+
+    Info<< nl << "checkOperators: "
+        << (allOk ? "all required checks exact" : "FAILED") << nl << endl;
+
+    (void)L;
+    return allOk ? 0 : 1;
+}

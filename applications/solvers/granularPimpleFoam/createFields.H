@@ -1,0 +1,147 @@
+// granularPimpleFoam: fields and models
+
+Info<< "Reading field p_rgh\n" << endl;
+volScalarField p_rgh
+(
+    IOobject
+    (
+        "p_rgh",
+        runTime.timeName(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh
+);
+
+Info<< "Reading field U\n" << endl;
+volVectorField U
+(
+    IOobject
+    (
+        "U",
+        runTime.timeName(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh
+);
+
+#include "createPhi.H"
+
+Info<< "Reading field theta\n" << endl;
+volScalarField theta
+(
+    IOobject
+    (
+        "theta",
+        runTime.timeName(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh
+);
+
+// The transport model (granularTemperature looks theta up, so after theta)
+singlePhaseTransportModel laminarTransport(U, phi);
+
+autoPtr<incompressible::turbulenceModel> turbulence
+(
+    incompressible::turbulenceModel::New(U, phi, laminarTransport)
+);
+
+// Parameters of the granular temperature equation (constant/transportProperties)
+const dictionary& granularDict = laminarTransport;
+
+const dimensionedScalar rho
+(
+    granular::readPositive("rho", dimDensity, granularDict)
+);
+const dimensionedScalar dp
+(
+    granular::readPositive("dp", dimLength, granularDict)
+);
+const dimensionedScalar mu
+(
+    granular::readPositive("mu", dimless, granularDict)
+);
+const dimensionedScalar kPrime
+(
+    granular::readPositive("kPrime", inv(dimTime), granularDict)
+);
+// Floor of theta: a documented bound (docs/numerics.md); nu there is at nuMax
+const dimensionedScalar thetaMin
+(
+    granular::readPositiveOrDefault("thetaMin", sqr(dimVelocity), 1e-4, granularDict)
+);
+// Diffusivity of theta, dp^2 k' [m2/s]
+const dimensionedScalar thetaDiffusivity("thetaDiffusivity", sqr(dp)*kPrime);
+
+Info<< "Granular temperature equation: rho " << rho.value()
+    << " dp " << dp.value() << " mu " << mu.value()
+    << " kPrime " << kPrime.value() << " thetaMin " << thetaMin.value()
+    << nl << endl;
+
+// Initial theta must be positive (also checked by the viscosity model)
+if (!(gMin(theta.primitiveField()) > 0))
+{
+    FatalErrorInFunction
+        << "Initial field theta must be > 0 everywhere; its minimum is "
+        << gMin(theta.primitiveField()) << nl
+        << "    in file " << theta.objectPath() << exit(FatalError);
+}
+
+// Shear rate |gd| = sqrt(2)|symm(grad U)|, the heating and cooling rate
+volScalarField gammaDot
+(
+    IOobject
+    (
+        "gammaDot",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        granularDict.lookupOrDefault<bool>("writeStrainRate", false)
+      ? IOobject::AUTO_WRITE
+      : IOobject::NO_WRITE
+    ),
+    Foam::sqrt(2.0)*mag(symm(fvc::grad(U)))
+);
+
+// Gravity, absorbed into the modified pressure p_rgh = p - g.(x - x_ref)
+#include "readGravitationalAcceleration.H"
+#include "readhRef.H"
+#include "gh.H"
+
+// The physical (kinematic, absolute) pressure p = p_rgh + gh
+volScalarField p
+(
+    IOobject
+    (
+        "p",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::AUTO_WRITE
+    ),
+    p_rgh + gh
+);
+
+label pRefCell = 0;
+scalar pRefValue = 0.0;
+setRefCell(p, p_rgh, pimple.dict(), pRefCell, pRefValue);
+if (p_rgh.needReference())
+{
+    p += dimensionedScalar
+    (
+        "p",
+        p.dimensions(),
+        pRefValue - getRefCellValue(p, pRefCell)
+    );
+    p_rgh = p - gh;
+}
+mesh.setFluxRequired(p_rgh.name());
+
+#include "createMRF.H"
+#include "createFvOptions.H"

@@ -1,0 +1,166 @@
+/*---------------------------------------------------------------------------*\
+  granularFoam: dense granular flow on OpenFOAM
+-------------------------------------------------------------------------------
+Application
+    granularPimpleFoam
+
+Group
+    grpIncompressibleSolvers
+
+Description
+    Transient solver for dense granular flow as an incompressible
+    pseudo-fluid (Artoni, Santomaso & Canu, Chem. Eng. Sci. 64, 2009):
+    pimpleFoam plus gravity and a transport equation for the granular
+    temperature theta, with a theta-dependent viscosity (run-time selectable,
+    usually granularTemperature: nu = dp^2 eta0 exp(thetaStar/theta)).
+
+    \verbatim
+        div(U) = 0
+        ddt(U) + div(U U) = -grad(p_rgh) + div(nu (grad U + grad U^T))
+        (3/2)(ddt(theta) + div(U theta))
+            = laplacian(dp^2 kPrime, theta) + |gd| (nu |gd| - mu max(p, 0))
+    \endverbatim
+
+    Everything is kinematic (divided by the constant bulk density rho).
+    Gravity is absorbed into the modified pressure p_rgh = p - g.(x - x_ref),
+    with x_ref at the height hRef (constant/hRef; the free surface), so the
+    momentum equation has no body force and hydrostatics is exact.  The
+    physical pressure p = p_rgh + gh (kinematic, absolute; p = 0 at the free
+    surface) is written, and it is what enters the frictional cooling.
+
+    The pressure-velocity coupling is pimpleFoam's, with its consistent
+    (SIMPLEC) form (PIMPLE { consistent yes; }), which this viscous-dominated
+    regime needs.  theta is solved in each outer corrector after the pressure
+    correctors and before the viscosity is updated.
+
+Usage
+    \b granularPimpleFoam [OPTIONS]
+
+    Options:
+      - \par -checkOperators
+        Check, on the case's mesh and in this binary, that the finite-volume
+        operators the solver relies on are exact to round-off on fields they
+        are exact for, print a table and exit (non-zero on failure).
+
+    Case files:
+    \table
+        File                        | Contents
+        0/U, 0/p_rgh, 0/theta       | initial and boundary conditions
+        constant/transportProperties| rho, dp, mu, kPrime, thetaMin, model
+        constant/g                  | gravity [m/s2]
+        constant/hRef               | free-surface height [m] (default 0)
+        constant/turbulenceProperties | simulationType laminar;
+    \endtable
+
+    constant/transportProperties:
+    \verbatim
+    transportModel  granularTemperature;
+    rho             [1 -3 0 0 0 0 0] 1000;  // bulk density
+    dp              [0 1 0 0 0 0 0]  0.003; // particle diameter
+    mu              [0 0 0 0 0 0 0]  0.3;   // friction coefficient
+    kPrime          [0 0 -1 0 0 0 0] 1;     // theta diffusivity / dp^2
+    thetaMin        [0 2 -2 0 0 0 0] 1e-4;  // floor of theta (optional)
+    writeStrainRate true;                   // write gammaDot (optional)
+    granularTemperatureCoeffs
+    {
+        eta0        [0 0 -1 0 0 0 0] 1;
+        thetaStar   [0 2 -2 0 0 0 0] 10;
+        nuMax       [0 2 -1 0 0 0 0] 1e4;
+        writeNu     true;
+    }
+    \endverbatim
+
+\*---------------------------------------------------------------------------*/
+
+#include "fvCFD.H"
+#include "singlePhaseTransportModel.H"
+#include "turbulentTransportModel.H"
+#include "pimpleControl.H"
+#include "fvOptions.H"
+#include "uniformDimensionedFields.H"
+#include "granularParameters.H"
+#include "IOmanip.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+int main(int argc, char *argv[])
+{
+    argList::addNote
+    (
+        "Transient solver for dense granular flow: an incompressible"
+        " pseudo-fluid with a granular-temperature dependent viscosity"
+        " (Artoni, Santomaso & Canu 2009)."
+    );
+
+    argList::addBoolOption
+    (
+        "checkOperators",
+        "Check the exactness of the finite-volume operators on this mesh"
+        " (in this binary), print a table and exit"
+    );
+
+    #include "postProcess.H"
+
+    #include "addCheckCaseOptions.H"
+    #include "setRootCaseLists.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+
+    if (args.found("checkOperators"))
+    {
+        #include "checkOperators.H"
+    }
+
+    #include "createControl.H"
+    #include "createTimeControls.H"
+    #include "initContinuityErrs.H"
+    #include "createFields.H"
+    #include "CourantNo.H"
+    #include "setInitialDeltaT.H"
+
+    turbulence->validate();
+
+    // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+    Info<< "\nStarting time loop\n" << endl;
+
+    while (runTime.run())
+    {
+        #include "readTimeControls.H"
+        #include "CourantNo.H"
+        #include "setDeltaT.H"
+
+        ++runTime;
+
+        Info<< "Time = " << runTime.timeName() << nl << endl;
+
+        // --- Pressure-velocity PIMPLE corrector loop
+        while (pimple.loop())
+        {
+            #include "UEqn.H"
+
+            // --- Pressure corrector loop
+            while (pimple.correct())
+            {
+                #include "pEqn.H"
+            }
+
+            // --- Granular temperature, then the viscosity it sets
+            #include "thetaEqn.H"
+
+            laminarTransport.correct();
+            turbulence->correct();
+        }
+
+        runTime.write();
+
+        runTime.printExecutionTime(Info);
+    }
+
+    Info<< "End\n" << endl;
+
+    return 0;
+}
+
+
+// ************************************************************************* //

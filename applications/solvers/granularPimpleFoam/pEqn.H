@@ -1,0 +1,81 @@
+// Pressure equation for p_rgh = p - gh (kinematic).  As in pimpleFoam,
+// including its consistent (SIMPLEC) form, selected with
+// PIMPLE { consistent yes; } -- needed in this viscous-dominated regime
+// (docs/numerics.md).
+
+volScalarField rAU(1.0/UEqn.A());
+volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p_rgh));
+surfaceScalarField phiHbyA
+(
+    "phiHbyA",
+    fvc::flux(HbyA)
+  + MRF.zeroFilter(fvc::interpolate(rAU)*fvc::ddtCorr(U, phi))
+);
+
+MRF.makeRelative(phiHbyA);
+
+if (p_rgh.needReference())
+{
+    fvc::makeRelative(phiHbyA, U);
+    adjustPhi(phiHbyA, U, p_rgh);
+    fvc::makeAbsolute(phiHbyA, U);
+}
+
+tmp<volScalarField> rAtU(rAU);
+
+if (pimple.consistent())
+{
+    rAtU = 1.0/max(1.0/rAU - UEqn.H1(), 0.1/rAU);
+    phiHbyA +=
+        fvc::interpolate(rAtU() - rAU)*fvc::snGrad(p_rgh)*mesh.magSf();
+    HbyA -= (rAU - rAtU())*fvc::grad(p_rgh);
+}
+
+if (pimple.nCorrPISO() <= 1)
+{
+    tUEqn.clear();
+}
+
+// Update the pressure BCs to ensure flux consistency
+constrainPressure(p_rgh, U, phiHbyA, rAtU(), MRF);
+
+// Non-orthogonal pressure corrector loop
+while (pimple.correctNonOrthogonal())
+{
+    fvScalarMatrix pEqn
+    (
+        fvm::laplacian(rAtU(), p_rgh) == fvc::div(phiHbyA)
+    );
+
+    pEqn.setReference(pRefCell, getRefCellValue(p_rgh, pRefCell));
+
+    pEqn.solve(mesh.solver(p_rgh.select(pimple.finalInnerIter())));
+
+    if (pimple.finalNonOrthogonalIter())
+    {
+        phi = phiHbyA - pEqn.flux();
+    }
+}
+
+#include "continuityErrs.H"
+
+// Explicitly relax pressure for momentum corrector
+p_rgh.relax();
+
+U = HbyA - rAtU*fvc::grad(p_rgh);
+U.correctBoundaryConditions();
+fvOptions.correct(U);
+
+// The physical pressure
+p == p_rgh + gh;
+
+if (p_rgh.needReference())
+{
+    p += dimensionedScalar
+    (
+        "p",
+        p.dimensions(),
+        pRefValue - getRefCellValue(p, pRefCell)
+    );
+    p_rgh = p - gh;
+}

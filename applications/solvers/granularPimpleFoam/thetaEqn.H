@@ -1,0 +1,54 @@
+// Granular temperature equation (Artoni et al. 2009, eq. 7), kinematic:
+//
+//   (3/2)(ddt(theta) + div(phi, theta))
+//       = laplacian(dp^2 kPrime, theta) + |gd| (nu |gd| - mu max(p, 0))
+//
+// Shear heating nu |gd|^2 is explicit.  Frictional cooling mu max(p,0) |gd| is
+// implicit, written as (mu max(p,0) |gd|/theta_old) theta, which keeps theta
+// positive.  theta is bounded below by thetaMin (documented in
+// docs/numerics.md; the number of cells at the floor is reported).
+{
+    gammaDot = Foam::sqrt(2.0)*mag(symm(fvc::grad(U)));
+
+    const volScalarField nu(laminarTransport.nu());
+
+    fvScalarMatrix thetaEqn
+    (
+        1.5*(fvm::ddt(theta) + fvm::div(phi, theta) - fvm::Sp(fvc::div(phi), theta))
+      - fvm::laplacian(thetaDiffusivity, theta)
+     ==
+        nu*sqr(gammaDot)
+      - fvm::Sp(mu*max(p, dimensionedScalar(p.dimensions(), Zero))*gammaDot/theta, theta)
+      + fvOptions(theta)
+    );
+
+    thetaEqn.relax();
+    fvOptions.constrain(thetaEqn);
+    thetaEqn.solve();
+    fvOptions.correct(theta);
+
+    // Floor at thetaMin, reported
+    label nFloor = 0;
+    forAll(theta, celli)
+    {
+        if (!std::isfinite(theta[celli]))
+        {
+            FatalErrorInFunction
+                << "theta is not finite (" << theta[celli] << ") in cell "
+                << celli << " at " << mesh.C()[celli]
+                << " at time " << runTime.timeName()
+                << exit(FatalError);
+        }
+        if (theta[celli] < thetaMin.value())
+        {
+            theta[celli] = thetaMin.value();
+            ++nFloor;
+        }
+    }
+    reduce(nFloor, sumOp<label>());
+    theta.correctBoundaryConditions();
+
+    Info<< "theta: min " << gMin(theta.primitiveField())
+        << " max " << gMax(theta.primitiveField())
+        << " cells at thetaMin " << nFloor << endl;
+}

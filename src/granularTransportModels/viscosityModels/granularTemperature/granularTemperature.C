@@ -1,0 +1,176 @@
+/*---------------------------------------------------------------------------*\
+  granularFoam: dense granular flow on OpenFOAM
+\*---------------------------------------------------------------------------*/
+
+#include "granularTemperature.H"
+#include "granularParameters.H"
+#include "addToRunTimeSelectionTable.H"
+#include "surfaceFields.H"
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace viscosityModels
+{
+    defineTypeNameAndDebug(granularTemperature, 0);
+
+    addToRunTimeSelectionTable
+    (
+        viscosityModel,
+        granularTemperature,
+        dictionary
+    );
+}
+}
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::viscosityModels::granularTemperature::readCoeffs
+(
+    const dictionary& viscosityProperties
+)
+{
+    const dictionary& coeffs =
+        viscosityProperties.optionalSubDict(typeName + "Coeffs");
+
+    dp_ = granular::readPositive("dp", dimLength, viscosityProperties);
+    eta0_ = granular::readPositive("eta0", inv(dimTime), coeffs);
+    thetaStar_ = granular::readPositive("thetaStar", sqr(dimVelocity), coeffs);
+    nuMax_ = granular::readPositive("nuMax", dimViscosity, coeffs);
+    thetaName_ = coeffs.lookupOrDefault<word>("thetaName", "theta");
+}
+
+
+const Foam::volScalarField&
+Foam::viscosityModels::granularTemperature::theta() const
+{
+    const fvMesh& mesh = U_.mesh();
+    const volScalarField* thetaPtr =
+        mesh.findObject<volScalarField>(thetaName_);
+
+    if (!thetaPtr)
+    {
+        FatalErrorInFunction
+            << "The granularTemperature viscosity model needs the granular"
+            << " temperature field " << thetaName_ << ", which is not in the"
+            << " registry of " << mesh.name() << nl
+            << "    (is the file " << thetaName_ << " missing from the time"
+            << " directory, or is the solver not granularPimpleFoam?)"
+            << exit(FatalError);
+    }
+
+    const volScalarField& theta = *thetaPtr;
+
+    // theta > 0 everywhere: cells and boundary faces.  Report the first bad
+    // value with its place (a NaN fails the test too).
+    label bad = -1;
+    forAll(theta, celli)
+    {
+        if (!(theta[celli] > 0))
+        {
+            bad = celli;
+            break;
+        }
+    }
+    if (bad >= 0)
+    {
+        FatalErrorInFunction
+            << "Field " << thetaName_ << " must be > 0 everywhere, but is "
+            << theta[bad] << " in cell " << bad << " at "
+            << mesh.C()[bad] << " (time " << mesh.time().timeName() << ")"
+            << exit(FatalError);
+    }
+    forAll(theta.boundaryField(), patchi)
+    {
+        const fvPatchScalarField& pf = theta.boundaryField()[patchi];
+        forAll(pf, facei)
+        {
+            if (!(pf[facei] > 0))
+            {
+                FatalErrorInFunction
+                    << "Field " << thetaName_ << " must be > 0 everywhere,"
+                    << " but is " << pf[facei] << " on face " << facei
+                    << " of patch " << pf.patch().name() << " at "
+                    << pf.patch().Cf()[facei]
+                    << " (time " << mesh.time().timeName() << ")"
+                    << exit(FatalError);
+            }
+        }
+    }
+
+    return theta;
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::viscosityModels::granularTemperature::calcNu() const
+{
+    // nu = min(dp^2 eta0 exp(thetaStar/theta), nuMax), written as
+    // dp^2 eta0 exp(min(thetaStar/theta, log(nuMax/(dp^2 eta0)))):
+    // the same number, without overflow in exp for a cold theta
+    const dimensionedScalar nu0(sqr(dp_)*eta0_);
+    const scalar maxExponent = Foam::log(nuMax_.value()/nu0.value());
+
+    return nu0*exp(min(thetaStar_/theta(), maxExponent));
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::viscosityModels::granularTemperature::granularTemperature
+(
+    const word& name,
+    const dictionary& viscosityProperties,
+    const volVectorField& U,
+    const surfaceScalarField& phi
+)
+:
+    viscosityModel(name, viscosityProperties, U, phi),
+    dp_("dp", dimLength, Zero),
+    eta0_("eta0", inv(dimTime), Zero),
+    thetaStar_("thetaStar", sqr(dimVelocity), Zero),
+    nuMax_("nuMax", dimViscosity, Zero),
+    thetaName_("theta"),
+    nu_
+    (
+        IOobject
+        (
+            name,
+            U_.time().timeName(),
+            U_.db(),
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        U_.mesh(),
+        dimensionedScalar(dimViscosity, Zero)
+    )
+{
+    readCoeffs(viscosityProperties);
+
+    const dictionary& coeffs =
+        viscosityProperties.optionalSubDict(typeName + "Coeffs");
+    if (coeffs.lookupOrDefault<bool>("writeNu", false))
+    {
+        nu_.writeOpt() = IOobject::AUTO_WRITE;
+    }
+
+    nu_ = calcNu();
+}
+
+
+// * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * * //
+
+bool Foam::viscosityModels::granularTemperature::read
+(
+    const dictionary& viscosityProperties
+)
+{
+    viscosityModel::read(viscosityProperties);
+    readCoeffs(viscosityProperties);
+    return true;
+}
+
+
+// ************************************************************************* //
