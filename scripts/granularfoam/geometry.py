@@ -1,0 +1,261 @@
+"""Silo geometry: a cylindrical bin on a conical hopper, and its wedge mesh sizes.
+
+Coordinates (as in the mesh): z is the silo axis, vertical, outlet at z = 0,
+gravity along -z; x is radial; the axisymmetric wedge is symmetric about the
+x-z plane.  All lengths in metres, angles in degrees unless a name says
+``_rad``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Wall shear band width in particle diameters (the paper: 10-15 dp).
+SHEAR_BAND_DP = (10.0, 15.0)
+#: Cells wanted across the narrowest shear band (10 dp) at the bin wall.
+MIN_BAND_CELLS = 8
+
+
+def _require_finite(name: str, value: float) -> None:
+    if not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class SiloGeometry:
+    """Axisymmetric silo: bin (cylinder) on a conical hopper, as in Artoni et al. 2009.
+
+    bin_radius [m], bin_height [m] (from the transition z = hopper_height to the
+    free surface), hopper_height [m] (outlet at z = 0), outlet_diameter [m],
+    wedge_angle [deg] (the angle of the axisymmetric wedge mesh).
+    """
+
+    bin_radius: float = 0.2
+    bin_height: float = 1.5
+    hopper_height: float = 1.0
+    outlet_diameter: float = 0.1
+    wedge_angle: float = 5.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            _require_finite(f.name, getattr(self, f.name))
+        for name in ("bin_radius", "bin_height", "hopper_height", "outlet_diameter"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)!r} m")
+        if self.outlet_diameter >= 2 * self.bin_radius:
+            raise ValueError(
+                f"outlet_diameter ({self.outlet_diameter} m) must be smaller than the "
+                f"bin diameter 2*bin_radius ({2 * self.bin_radius} m): no converging hopper")
+        if not 0 < self.wedge_angle <= 10:
+            raise ValueError(
+                f"wedge_angle must be in (0, 10] deg, got {self.wedge_angle!r}")
+
+    # --- derived sizes -----------------------------------------------------
+    @property
+    def bin_diameter(self) -> float:
+        """D [m], the diameter in Janssen's formula."""
+        return 2 * self.bin_radius
+
+    @property
+    def outlet_radius(self) -> float:
+        """[m]"""
+        return 0.5 * self.outlet_diameter
+
+    @property
+    def free_surface_height(self) -> float:
+        """z of the free surface (top patch) [m]."""
+        return self.hopper_height + self.bin_height
+
+    @property
+    def hopper_half_angle_rad(self) -> float:
+        """Hopper half-angle alpha from the vertical [rad]."""
+        return math.atan2(self.bin_radius - self.outlet_radius, self.hopper_height)
+
+    @property
+    def hopper_half_angle(self) -> float:
+        """Hopper half-angle alpha from the vertical [deg]."""
+        return math.degrees(self.hopper_half_angle_rad)
+
+    @property
+    def apex_height(self) -> float:
+        """z of the hopper cone's virtual apex [m] (negative: below the outlet)."""
+        return -self.outlet_radius / math.tan(self.hopper_half_angle_rad)
+
+    @property
+    def transition_x(self) -> float:
+        """h_h of Walker's formula: height of the transition above the apex [m]."""
+        return self.hopper_height - self.apex_height
+
+    def x_above_apex(self, z: np.ndarray | float) -> np.ndarray | float:
+        """Walker's x [m] (height above the virtual apex) for a height z [m]."""
+        return np.asarray(z) - self.apex_height
+
+    def wall_radius(self, z: np.ndarray | float) -> np.ndarray:
+        """Radius of the silo wall at height z [m]."""
+        z = np.asarray(z, dtype=float)
+        hopper = self.outlet_radius + z * math.tan(self.hopper_half_angle_rad)
+        return np.where(z >= self.hopper_height, self.bin_radius, hopper)
+
+    # --- volumes -----------------------------------------------------------
+    @property
+    def bin_volume(self) -> float:
+        """Volume of the full (360 deg) bin [m3]."""
+        return math.pi * self.bin_radius**2 * self.bin_height
+
+    @property
+    def hopper_volume(self) -> float:
+        """Volume of the full (360 deg) conical frustum [m3]."""
+        R, r = self.bin_radius, self.outlet_radius
+        return math.pi * self.hopper_height / 3 * (R * R + R * r + r * r)
+
+    @property
+    def volume(self) -> float:
+        """Volume of the full (360 deg) silo [m3]."""
+        return self.bin_volume + self.hopper_volume
+
+    @property
+    def wedge_fraction(self) -> float:
+        """Exact revolution by the wedge angle: a/(2 pi)."""
+        return math.radians(self.wedge_angle) / (2 * math.pi)
+
+    @property
+    def planar_wedge_fraction(self) -> float:
+        """The mesh's planar-faced wedge (chord, not arc): sin(a)/(2 pi)."""
+        return math.sin(math.radians(self.wedge_angle)) / (2 * math.pi)
+
+    @property
+    def wedge_volume(self) -> float:
+        """Volume of the silo revolved exactly by the wedge angle [m3]."""
+        return self.volume * self.wedge_fraction
+
+    @property
+    def planar_wedge_volume(self) -> float:
+        """Volume of the planar-faced wedge mesh [m3] (= wedge_volume sin(a)/a)."""
+        return self.volume * self.planar_wedge_fraction
+
+    # --- serialisation -------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Parameters and derived values (SI units, angles in deg)."""
+        d: dict[str, Any] = asdict(self)
+        d["derived"] = {
+            "free_surface_height": self.free_surface_height,
+            "hopper_half_angle": self.hopper_half_angle,
+            "apex_height": self.apex_height,
+            "transition_x": self.transition_x,
+            "volume": self.volume,
+            "wedge_volume": self.wedge_volume,
+            "planar_wedge_volume": self.planar_wedge_volume,
+        }
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "SiloGeometry":
+        """Inverse of :meth:`to_dict` (derived values are ignored)."""
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: float(v) for k, v in d.items() if k in names})
+
+    @classmethod
+    def from_json(cls, path: str | Path) -> "SiloGeometry":
+        """Read a geometry.json written by :func:`granularfoam.mesh.make_silo_mesh`."""
+        d = json.loads(Path(path).read_text())
+        return cls.from_dict(d.get("geometry", d))
+
+
+@dataclass(frozen=True)
+class MeshResolution:
+    """Cell counts and radial grading of the structured silo mesh.
+
+    n_radial: cells from the axis to the wall (bin and hopper alike);
+    n_bin, n_hopper: cells along z in the bin and in the hopper;
+    wall_grading: width of the axis cell / width of the wall cell (>= 1),
+    a geometric progression toward the bin and hopper walls.
+    """
+
+    n_radial: int
+    n_bin: int
+    n_hopper: int
+    wall_grading: float = 1.0
+    name: str = field(default="custom", compare=False)
+
+    def __post_init__(self) -> None:
+        for n in ("n_radial", "n_bin", "n_hopper"):
+            v = getattr(self, n)
+            if not isinstance(v, (int, np.integer)) or v < 1:
+                raise ValueError(f"{n} must be a positive integer, got {v!r}")
+        _require_finite("wall_grading", self.wall_grading)
+        if self.wall_grading < 1:
+            raise ValueError(f"wall_grading must be >= 1, got {self.wall_grading!r}")
+
+    @classmethod
+    def preset(cls, name: str) -> "MeshResolution":
+        """One of :data:`PRESETS`: 'coarse' (CI), 'standard', 'fine' (4x standard)."""
+        try:
+            return PRESETS[name]
+        except KeyError:
+            raise ValueError(
+                f"resolution must be one of {sorted(PRESETS)}, got {name!r}") from None
+
+    @property
+    def n_cells(self) -> int:
+        """Number of cells of the wedge mesh (one layer)."""
+        return self.n_radial * (self.n_bin + self.n_hopper)
+
+    @property
+    def progression(self) -> float:
+        """Ratio of neighbouring radial cell widths, axis to wall (<= 1)."""
+        if self.n_radial == 1:
+            return 1.0
+        return self.wall_grading ** (-1.0 / (self.n_radial - 1))
+
+    def radial_nodes(self, radius: float) -> np.ndarray:
+        """Radial node positions [m] from the axis (0) to the wall (radius)."""
+        widths = self.progression ** np.arange(self.n_radial)
+        widths *= radius / widths.sum()
+        return np.concatenate([[0.0], np.cumsum(widths)])
+
+    def wall_cell_size(self, radius: float) -> float:
+        """Radial width of the cell at the wall [m] for a section of the given radius."""
+        r = self.radial_nodes(radius)
+        return float(r[-1] - r[-2])
+
+    def cells_in_band(self, radius: float, width: float) -> int:
+        """Cells lying entirely within ``width`` [m] of the wall (radial)."""
+        r = self.radial_nodes(radius)
+        return int(np.count_nonzero(radius - r <= width * (1 + 1e-12)) - 1)
+
+    def check_shear_band(self, geometry: SiloGeometry, dp: float = 0.003) -> int:
+        """Cells across the narrowest shear band (10 dp) at the bin wall.
+
+        Warns (UserWarning) if there are fewer than :data:`MIN_BAND_CELLS`.
+        """
+        band = SHEAR_BAND_DP[0] * dp
+        n = self.cells_in_band(geometry.bin_radius, band)
+        if n < MIN_BAND_CELLS:
+            warnings.warn(
+                f"mesh resolution '{self.name}': the wall shear band "
+                f"({SHEAR_BAND_DP[0]:g}-{SHEAR_BAND_DP[1]:g} dp = {band * 1e3:.0f}-"
+                f"{SHEAR_BAND_DP[1] * dp * 1e3:.0f} mm) is under-resolved: {n} cells "
+                f"across {band * 1e3:.0f} mm at the bin wall (want >= {MIN_BAND_CELLS})",
+                stacklevel=2)
+        return n
+
+    def to_dict(self) -> dict[str, Any]:
+        """The counts, grading and name."""
+        return asdict(self)
+
+
+#: Mesh presets.  coarse: CI-sized (transient silo in minutes on 2 cores),
+#: the shear band is under-resolved; standard: >= 8 cells in 10 dp at the wall;
+#: fine: 2x in each direction (4x the cells of standard).
+PRESETS: dict[str, MeshResolution] = {
+    "coarse": MeshResolution(12, 60, 40, wall_grading=3.0, name="coarse"),
+    "standard": MeshResolution(30, 120, 80, wall_grading=6.0, name="standard"),
+    "fine": MeshResolution(60, 240, 160, wall_grading=6.0, name="fine"),
+}
