@@ -9,9 +9,35 @@
     const scalar tol = 1e-9;
     bool allOk = true;
 
-    const vector b(0.3, -0.7, 1.1);                 // uniform vector / gradient
-    const tensor B(0.2, -0.1, 0.4, 0.3, 0.5, -0.2, 0.1, 0.6, -0.3);
+    // Test vectors and tensors, restricted to the directions the mesh has
+    // (the empty direction of a 2-D mesh carries no gradient)
+    vector mask(Zero);
+    for (direction d = 0; d < vector::nComponents; ++d)
+    {
+        mask[d] = (mesh.geometricD()[d] == 1) ? 1 : 0;
+    }
+    const tensor M(mask.x(), 0, 0, 0, mask.y(), 0, 0, 0, mask.z());
+    const vector b(cmptMultiply(mask, vector(0.3, -0.7, 1.1)));
+    const tensor B
+    (
+        M & tensor(0.2, -0.1, 0.4, 0.3, 0.5, -0.2, 0.1, 0.6, -0.3) & M
+    );
+
+    // On a wedge (axisymmetric) mesh the only linear fields compatible with
+    // the wedge condition are linear in the axial coordinate
+    vector bAxi(b);
+    for (const polyPatch& pp : mesh.boundaryMesh())
+    {
+        if (isA<wedgePolyPatch>(pp))
+        {
+            const vector axis = refCast<const wedgePolyPatch>(pp).axis();
+            bAxi = (b & axis)*axis;
+            break;
+        }
+    }
     const scalar a = 2.5;
+    const dimensionedScalar aL("a", dimLength, a);
+    const dimensionedVector bL("b", dimLength, b);
 
     const volVectorField& C = mesh.C();
     const surfaceVectorField& Cf = mesh.Cf();
@@ -38,7 +64,7 @@
     volScalarField fLin
     (
         IOobject("fLin", runTime.timeName(), mesh),
-        a + (b & C)
+        aL + (b & C)
     );
     volScalarField fQuad
     (
@@ -60,7 +86,7 @@
 
     // 2. Gauss divergence of the exact flux of a linear vector field = tr(B)
     {
-        const surfaceScalarField phiLin(Sf & ((B & Cf) + b));
+        const surfaceScalarField phiLin(Sf & ((B & Cf) + bL));
         const volScalarField d(fvc::div(phiLin));
         report
         (
@@ -71,7 +97,7 @@
 
     // 3. Gauss gradient of exact face values of a linear field = b
     {
-        const surfaceScalarField fLinf(a + (b & Cf));
+        const surfaceScalarField fLinf(aL + (b & Cf));
         const volVectorField g(fvc::grad(fLinf));
         report
         (
@@ -80,18 +106,52 @@
         );
     }
 
-    // 4. least-squares gradient of a linear vol field = b
+    // 4. least-squares gradient of a linear vol field = b, with the mesh's
+    //    own constraint conditions (wedge, empty, symmetry) on the field
     {
+        volScalarField fAxi
+        (
+            IOobject("fAxi", runTime.timeName(), mesh),
+            mesh,
+            dimensionedScalar(dimLength, Zero),
+            calculatedFvPatchScalarField::typeName
+        );
+        fAxi == aL + (bAxi & C);
+        fAxi.correctBoundaryConditions();
+
         tmp<fv::gradScheme<scalar>> lsq
         (
             fv::gradScheme<scalar>::New(mesh, IStringStream("leastSquares")())
         );
-        const volVectorField g(lsq().grad(fLin, "grad(fLin)"));
-        report
-        (
-            "leastSquares grad(a + b.x) = b", "required",
-            gMax(mag(g.primitiveField() - b)())/mag(b)
-        );
+        const volVectorField g(lsq().grad(fAxi, "grad(fAxi)"));
+
+        // OpenFOAM's fvPatch::delta() is the normal projection of the
+        // face-to-cell vector, so least squares is exact for linear fields
+        // only in cells whose boundary faces are orthogonal: check those
+        boolList skip(mesh.nCells(), false);
+        for (const fvPatch& fp : mesh.boundary())
+        {
+            if (fp.coupled() || isA<wedgeFvPatch>(fp)) continue;
+            const vectorField d(fp.Cf() - fp.Cn());
+            const vectorField n(fp.nf());
+            forAll(fp, facei)
+            {
+                if (mag(n[facei] ^ d[facei]) > 1e-12*mag(d[facei]))
+                {
+                    skip[fp.faceCells()[facei]] = true;
+                }
+            }
+        }
+        scalar err = 0;
+        forAll(g, celli)
+        {
+            if (!skip[celli])
+            {
+                err = max(err, mag(g[celli] - bAxi)/mag(bAxi));
+            }
+        }
+        reduce(err, maxOp<scalar>());
+        report("leastSquares grad(a + b.x) = b", "required", err);
     }
 
     // 5. snGrad of a linear field with the non-orthogonal correction that
@@ -151,7 +211,7 @@
         );
     }
 
-    // 8. laplacian of |x|^2 = 6 (3-D) with the case's scheme (info)
+    // 8. laplacian of |x|^2 = 2 per solved direction with the case's scheme (info)
     {
         const volScalarField lap(fvc::laplacian(fQuad));
         scalar nDims = 0;
@@ -160,13 +220,13 @@
         {
             if (dirs[d] == 1) nDims += 2;
         }
-        // On wedge/2-D meshes the empty direction does not count
+        // The empty direction of a 2-D mesh does not count (but a wedge's
+        // does: the wedge is a 3-D geometry of one cell)
         report
         (
             "fvc::laplacian(|x|^2) (case scheme)", "info",
-            gMax(mag(lap.primitiveField() - 6.0)())/6.0
+            gMax(mag(lap.primitiveField() - scalar(nDims))())/max(nDims, 1)
         );
-        (void)nDims;
     }
 
     Info<< nl << "checkOperators: "

@@ -80,6 +80,8 @@ Usage
 #include "uniformDimensionedFields.H"
 #include "granularParameters.H"
 #include "IOmanip.H"
+#include "wedgePolyPatch.H"
+#include "wedgeFvPatch.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
