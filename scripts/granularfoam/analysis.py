@@ -1,0 +1,126 @@
+"""Fit a case's wall-stress profile: Janssen in the bin, Walker in the hopper.
+
+``granularfoam-fit CASE`` reads the latest granularWallStress tables, fits,
+and writes fit.json and the figures (Fig. 5 style) into the case.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+from foamlib import FoamFile
+
+from .fits import SiloFit, fit_silo
+from .geometry import SiloGeometry
+from .plotting import plot_wall_friction, plot_wall_normal_stress
+from .results import DEFAULT_NAME, WallProfile, read_wall_profile
+
+GEOMETRY_FILE = "geometry.json"
+
+
+def case_geometry(case: str | Path) -> SiloGeometry:
+    """The SiloGeometry of a case meshed by granularfoam-mesh (its geometry.json)."""
+    path = Path(case) / GEOMETRY_FILE
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} missing: mesh the case with granularfoam-mesh")
+    return SiloGeometry.from_json(path)
+
+
+def case_density(case: str | Path) -> float | None:
+    """rho [kg/m3] from constant/transportProperties, or None if it has none."""
+    path = Path(case) / "constant" / "transportProperties"
+    if not path.is_file():
+        return None
+    f = FoamFile(path)
+    if "rho" not in f:
+        return None
+    rho = f["rho"]
+    # plain value or dimensioned (name dims value)
+    value = getattr(rho, "value", rho)
+    return float(value)
+
+
+def case_gravity(case: str | Path) -> float | None:
+    """|g| [m/s2] from constant/g, or None if the case has none."""
+    path = Path(case) / "constant" / "g"
+    if not path.is_file():
+        return None
+    return float(np.linalg.norm(np.asarray(FoamFile(path)["value"], dtype=float)))
+
+
+def fit_profile(profile: WallProfile, geometry: SiloGeometry, rho: float,
+                g: float = 9.81, K: float | None = 1.0) -> SiloFit:
+    """Fit Janssen to the binWall faces and Walker to the hopperWall faces of a profile."""
+    b, h = profile.select("binWall"), profile.select("hopperWall")
+    return fit_silo(b.z, b.sigma_n, h.z, h.sigma_n, geometry, rho, g, K=K)
+
+
+def fit_case(case: str | Path, name: str = DEFAULT_NAME, time: str | None = None,
+             rho: float | None = None, g: float | None = None, K: float | None = 1.0,
+             output_dir: str | Path | None = None) -> tuple[SiloFit, dict[str, Any]]:
+    """Fit a case's wall stresses (default: latest time); write fit.json and PNGs.
+
+    rho [kg/m3] and g [m/s2] default to the case's transportProperties and
+    constant/g (else 1000 and 9.81); K fixed (default 1) or None to fit it.
+    Returns the fit and the fit.json content.
+    """
+    case = Path(case)
+    out = case if output_dir is None else Path(output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    geometry = case_geometry(case)
+    rho = rho if rho is not None else (case_density(case) or 1000.0)
+    g = g if g is not None else (case_gravity(case) or 9.81)
+    profile = read_wall_profile(case, time, name)
+    fit = fit_profile(profile, geometry, rho, g, K)
+    summary = {"case": case.name, "time": profile.time, "function_object": name,
+               **fit.summary()}
+    (out / "fit.json").write_text(json.dumps(summary, indent=2) + "\n")
+    title = f"{case.name}, t = {profile.time} s"
+    plot_wall_normal_stress(fit, profile, out / "wallNormalStress.png", title=title)
+    plot_wall_friction(profile, fit, out / "wallFriction.png", title=title)
+    return fit, summary
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """granularfoam-fit: Janssen/Walker fit of a case's wall normal stress."""
+    p = argparse.ArgumentParser(
+        prog="granularfoam-fit",
+        description="Fit Janssen (bin) and Walker (hopper, passive state) to the wall "
+                    "normal stress of a case (postProcessing/<name>/<time>/"
+                    "{binWall,hopperWall}.dat) and write fit.json, wallNormalStress.png "
+                    "(Fig. 5) and wallFriction.png.")
+    p.add_argument("case", type=Path, help="case folder (meshed by granularfoam-mesh)")
+    p.add_argument("--name", default=DEFAULT_NAME,
+                   help="wall-stress function object name (default: %(default)s)")
+    p.add_argument("--time", default=None, help="time folder (default: the latest)")
+    p.add_argument("--rho", type=float, default=None,
+                   help="bulk density [kg/m3] (default: transportProperties, else 1000)")
+    p.add_argument("--g", type=float, default=None,
+                   help="|g| [m/s2] (default: constant/g, else 9.81)")
+    k = p.add_mutually_exclusive_group()
+    k.add_argument("--K", type=float, default=1.0,
+                   help="Janssen stress ratio, held fixed (default: %(default)s)")
+    k.add_argument("--fit-K", action="store_true", help="fit K as well")
+    p.add_argument("--output-dir", type=Path, default=None,
+                   help="where to write fit.json and the PNGs (default: the case)")
+    args = p.parse_args(argv)
+    try:
+        _, s = fit_case(args.case, args.name, args.time, args.rho, args.g,
+                        None if args.fit_K else args.K, args.output_dir)
+    except (FileNotFoundError, ValueError, RuntimeError) as e:
+        print(f"granularfoam-fit: {e}")
+        return 1
+    print(f"{args.case} t = {s['time']}: phi = {s['phi']:.2f} ± {s['phi_err']:.2f} deg, "
+          f"phi_w bin = {s['phi_w_bin']:.2f} ± {s['phi_w_bin_err']:.2f} deg, "
+          f"phi_w hopper = {s['phi_w_hopper']:.2f} ± {s['phi_w_hopper_err']:.2f} deg, "
+          f"K = {s['K']:.3g}; RMS {s['rms_bin']:.3g} Pa (bin), "
+          f"{s['rms_hopper']:.3g} Pa (hopper)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
