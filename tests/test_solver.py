@@ -1,0 +1,193 @@
+"""granularPimpleFoam: hydrostatics, the theta equation, the viscosity law,
+plane shear against an independent 1-D solution, operator exactness on the
+solver's own binary, serial = parallel.  (Issue: foundation.)"""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from foamlib import FoamCase, FoamFile
+
+from conftest import copy_case, foam, mpirun
+from granular_bvp import ShearLayer, solve_shear_layer, theta_diffusion_amplitude
+
+MESHES = ["box", "hopper", "wedge"]
+
+
+def _field(case: Path, time: str | float, name: str) -> np.ndarray:
+    f = FoamCase(case)[time][name].internal_field
+    return np.asarray(f, dtype=float)
+
+
+def _cell_centres(case: Path, time: str) -> np.ndarray:
+    foam(["postProcess", "-func", "writeCellCentres", "-time", time], case)
+    return _field(case, time, "C")
+
+
+def _column(tmp_path: Path, mesh: str) -> Path:
+    case = copy_case("column", tmp_path)
+    shutil.copy(case / "system" / f"blockMeshDict.{mesh}", case / "system" / "blockMeshDict")
+    foam("blockMesh", case)
+    return case
+
+
+@pytest.mark.parametrize("mesh", MESHES)
+def test_operator_exactness(tmp_path, mesh):
+    """-checkOperators, in the solver binary, on box/hopper/wedge meshes."""
+    case = _column(tmp_path, mesh)
+    out = foam(["granularPimpleFoam", "-checkOperators"], case).stdout
+    rows = re.findall(r"^\s+(\S.*?)\s+(required|info)\s*([-+0-9.eE]+)\s+(ok|FAILED)$",
+                      out, re.M)
+    required = [r for r in rows if r[1] == "required"]
+    assert len(required) == 6, out
+    for name, _, err, status in required:
+        assert float(err) < 1e-9 and status == "ok", f"{mesh}: {name} error {err}"
+    assert "all required checks exact" in out
+
+
+@pytest.mark.parametrize("mesh", MESHES)
+def test_hydrostatic_rest(tmp_path, mesh):
+    """A closed column at rest stays at rest (|U| < 1e-10 after 100 steps),
+    and p = g*depth to 1e-8 relative (p = 0 at the top, hRef = 1 m)."""
+    case = _column(tmp_path, mesh)
+    foam("granularPimpleFoam", case)
+    t = "10"
+    U = np.atleast_2d(_field(case, t, "U"))
+    assert np.abs(U).max() < 1e-10
+    C = _cell_centres(case, t)
+    p = _field(case, t, "p")
+    p_exact = 9.81 * (1.0 - C[:, 2])
+    assert np.abs(p - p_exact).max() / p_exact.max() < 1e-8
+    assert np.abs(p / p_exact - 1).max() < 1e-8
+
+
+def _shear_case(tmp_path: Path) -> Path:
+    case = copy_case("shear1d", tmp_path)
+    foam("blockMesh", case)
+    return case
+
+
+def test_viscosity_law_cell_by_cell(tmp_path):
+    """The written nu equals min(dp^2 eta0 exp(thetaStar/theta), nuMax) cell by
+    cell to 1e-10, with the cap active in part of the domain."""
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        tp["granularTemperatureCoeffs"]["nuMax"] = 1.5e-4   # dp^2 eta0 = 1e-4
+    y = np.linspace(0.05 / 80, 0.05 - 0.05 / 80, 40)
+    with FoamFile(case / "0" / "theta") as th:
+        th["internalField"] = 1.0 + 2.0 * np.sin(np.pi * y / 0.05)
+        th["boundaryField"]["bottom"]["value"] = 1.0
+        th["boundaryField"]["top"]["value"] = 1.0
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["endTime"] = 1.0
+        cd["writeInterval"] = 1.0
+    foam("granularPimpleFoam", case)
+    theta = _field(case, "1", "theta")
+    nu = _field(case, "1", "nu")
+    expected = np.minimum(0.01**2 * 1.0 * np.exp(1.0 / theta), 1.5e-4)
+    capped = expected >= 1.5e-4
+    assert 0 < capped.sum() < capped.size, "the cap must be active in part of the layer"
+    assert np.abs(nu / expected - 1).max() < 1e-10
+
+
+def test_theta_diffusion_analytic(tmp_path):
+    """No shear: (3/2) dtheta/dt = dp^2 k' laplacian(theta).  A sine mode
+    decays at rate dp^2 k' pi^2/(1.5 H^2); checks the 3/2 and the diffusivity."""
+    case = _shear_case(tmp_path)
+    H, N, A0, T = 0.05, 40, 0.5, 2.0
+    y = (np.arange(N) + 0.5) * H / N
+    with FoamFile(case / "0" / "theta") as th:
+        th["internalField"] = 1.0 + A0 * np.sin(np.pi * y / H)
+        th["boundaryField"]["bottom"]["value"] = 1.0
+        th["boundaryField"]["top"]["value"] = 1.0
+    with FoamFile(case / "0" / "U") as U:
+        U["boundaryField"]["top"] = {"type": "noSlip"}
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["endTime"] = T
+        cd["deltaT"] = 0.002
+        cd["writeInterval"] = T
+    with FoamFile(case / "system" / "fvSchemes") as fs:
+        fs["ddtSchemes"]["default"] = ("CrankNicolson", 0.9)
+    foam("granularPimpleFoam", case)
+    theta = _field(case, "2", "theta")
+    A = np.sum((theta - 1.0) * np.sin(np.pi * y / H)) * 2 / N
+    A_exact = theta_diffusion_amplitude(A0, T, H, 0.01, 1.0)
+    # the decay itself is 41% over the run; the discrete error is ~1e-3
+    assert A_exact / A0 < 0.7
+    assert abs(A / A_exact - 1) < 3e-3, (A, A_exact)
+
+
+SHEAR = ShearLayer(H=0.05, V=0.5, p0=0.005, theta_w=0.5, dp=0.01, kPrime=1.0,
+                   mu=0.3, eta0=1.0, thetaStar=1.0, nuMax=1e4)
+
+
+def test_plane_shear_against_bvp(tmp_path):
+    """Steady plane shear: U and theta within 1% of scipy's solve_bvp of the
+    same 1-D equations."""
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["endTime"] = 400
+        cd["writeInterval"] = 400
+    foam("granularPimpleFoam", case)
+    U = _field(case, "400", "U")
+    theta = _field(case, "400", "theta")
+    N = theta.size
+    y = (np.arange(N) + 0.5) * SHEAR.H / N
+    sol = solve_shear_layer(SHEAR)
+    u_ref, th_ref = sol.sol(y)[0], sol.sol(y)[1]
+    # the layer is really heated: theta rises 20% above the walls
+    assert th_ref.max() > 1.2 * SHEAR.theta_w
+    assert np.abs(U[:, 0] - u_ref).max() / SHEAR.V < 0.01
+    assert np.abs(theta / th_ref - 1).max() < 0.01
+    assert np.abs(U[:, 1]).max() < 1e-10 * SHEAR.V
+
+
+def test_serial_equals_parallel(tmp_path):
+    """The shear layer on 1 and on 2 MPI ranks agrees to 1e-8."""
+    serial = _shear_case(tmp_path / "serial")
+    parallel = _shear_case(tmp_path / "parallel")
+    for case in (serial, parallel):
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["endTime"] = 50
+            cd["writeInterval"] = 50
+    foam("granularPimpleFoam", serial)
+    foam("decomposePar", parallel)
+    mpirun(2, "granularPimpleFoam", parallel)
+    foam(["reconstructPar", "-latestTime"], parallel)
+    for name, scale in (("U", SHEAR.V), ("theta", 1.0), ("p", SHEAR.p0)):
+        a = _field(serial, "50", name)
+        b = _field(parallel, "50", name)
+        assert np.abs(a - b).max() / scale < 1e-8, name
+
+
+@pytest.mark.parametrize("keyword,dictpath", [
+    ("rho", ()), ("dp", ()), ("mu", ()), ("kPrime", ()),
+    ("eta0", ("granularTemperatureCoeffs",)),
+    ("thetaStar", ("granularTemperatureCoeffs",)),
+    ("nuMax", ("granularTemperatureCoeffs",)),
+])
+@pytest.mark.parametrize("value", [0, -1])
+def test_non_positive_parameter_is_fatal(tmp_path, keyword, dictpath, value):
+    """A non-positive model parameter stops with a FatalIOError naming the
+    keyword and the file, before the first time step."""
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        d = tp
+        for k in dictpath:
+            d = d[k]
+        d[keyword] = value
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout
+    assert f"Keyword {keyword} must be > 0" in proc.stdout
+    assert "transportProperties" in proc.stdout
+    assert "Time = " not in proc.stdout.split("FOAM FATAL")[0]
+
+
+def test_help():
+    proc = foam(["granularPimpleFoam", "-help"], Path("."))
+    assert "-checkOperators" in proc.stdout
