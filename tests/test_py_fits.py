@@ -55,6 +55,39 @@ def test_walker_F_limits():
         walker_F(20.0, 25.0, 10.0)
 
 
+def _F_from_the_stress_tensor(phi, phi_w, alpha):
+    """Independent F: a Coulomb-critical 2-D stress state at the hopper wall.
+
+    Principal stresses 1 +- sin(phi) at angle psi; the wall (tangent t pointing
+    up the cone, normal n into the wall) sees sliding material: t.T.n =
+    -tan(phi_w) n.T.n.  Of the two states, passive is the one with larger F.
+    """
+    from scipy.optimize import brentq
+    p, pw, a = np.radians([phi, phi_w, alpha])
+    t, n, ez = (np.array([np.sin(a), np.cos(a)]), np.array([np.cos(a), -np.sin(a)]),
+                np.array([0.0, 1.0]))
+
+    def T(psi):
+        e1, e2 = np.array([np.cos(psi), np.sin(psi)]), np.array([-np.sin(psi), np.cos(psi)])
+        return (1 + np.sin(p)) * np.outer(e1, e1) + (1 - np.sin(p)) * np.outer(e2, e2)
+
+    def g(psi):
+        return t @ T(psi) @ n + np.tan(pw) * (n @ T(psi) @ n)
+
+    psi = np.linspace(0, np.pi, 721)
+    v = np.array([g(x) for x in psi])
+    roots = [brentq(g, psi[i], psi[i + 1], xtol=1e-14)
+             for i in range(psi.size - 1) if v[i] * v[i + 1] < 0]
+    return max((n @ T(r) @ n) / (ez @ T(r) @ ez) for r in roots)
+
+
+@pytest.mark.parametrize("phi, phi_w, alpha", [(30, 20, ALPHA), (35, 15, 20), (40, 25, 30),
+                                               (25, 5, 45)])
+def test_walker_F_is_the_passive_wall_stress_ratio(phi, phi_w, alpha):
+    assert walker_F(phi, phi_w, alpha) == pytest.approx(
+        _F_from_the_stress_tensor(phi, phi_w, alpha), rel=1e-9)
+
+
 def test_walker_sigma_v_is_continuous_at_the_transition_and_zero_at_the_apex():
     x_t, svt = GEO.transition_x, 2500.0
     args = (RHO, G, ALPHA, 35.0, 20.0, x_t, svt)
@@ -64,14 +97,20 @@ def test_walker_sigma_v_is_continuous_at_the_transition_and_zero_at_the_apex():
 
 
 def test_walker_solves_the_slice_balance():
-    # Walker's radial-stress slice equation: d sigma_v/dx = n sigma_v/x - rho g
+    # vertical force balance of a conical slice (x up from the apex, r = x tan a,
+    # wall normal stress F sigma_v, wall friction tan(phi_w) F sigma_v upward):
+    # d(sigma_v A)/dx = -rho g A + 2 pi r F sigma_v (tan a + tan phi_w)
+    # => d sigma_v/dx = [2 F (1 + tan phi_w/tan a) - 2] sigma_v/x - rho g
     x_t, svt, phi, phi_w = GEO.transition_x, 3000.0, 32.0, 18.0
-    n = walker_n(phi, phi_w, ALPHA)
+    F = walker_F(phi, phi_w, ALPHA)
+    ta, mu = math.tan(math.radians(ALPHA)), math.tan(math.radians(phi_w))
     x = np.linspace(0.4, x_t, 40)
     dx = 1e-6
     f = lambda x: walker_vertical_stress(x, RHO, G, ALPHA, phi, phi_w, x_t, svt)  # noqa: E731
     dsv = (f(x + dx) - f(x - dx)) / (2 * dx)
-    assert np.allclose(dsv, n * f(x) / x - RHO * G, rtol=1e-5, atol=1e-3)
+    rhs = (2 * F * (1 + mu / ta) - 2) * f(x) / x - RHO * G
+    assert np.allclose(dsv, rhs, rtol=1e-5, atol=1e-3)
+    assert walker_n(phi, phi_w, ALPHA) == pytest.approx(2 * F * (1 + mu / ta) - 2)
 
 
 def test_walker_n_near_one_is_the_log_limit():

@@ -1,3 +1,12 @@
-"""granularFoam's Python tools (silo mesh, case set-up, runs, fits, figures)."""
+"""granularFoam's Python tools (silo mesh, case set-up, runs, fits, figures).
+
+Modules:
+    geometry  SiloGeometry, MeshResolution and its presets (coarse, standard, fine)
+    mesh      make_silo_mesh: gmsh wedge mesh -> gmshToFoam (granularfoam-mesh)
+    fits      Janssen and Walker wall stresses, fit_janssen, fit_walker, fit_silo
+    results   readers of the granularWallStress tables and history
+    plotting  Fig. 5 style wall stress, wall friction and sweep figures
+    analysis  fit_case: a case's fit.json and figures (granularfoam-fit)
+"""
 
 __version__ = "0.1.0"
