@@ -1,0 +1,28 @@
+/*---------------------------------------------------------------------------*\
+  granularFoam: dense granular flow on OpenFOAM
+\*---------------------------------------------------------------------------*/
+
+#ifndef zoneAverageFvPatchFields_H
+#define zoneAverageFvPatchFields_H
+
+#include "zoneAverageFvPatchField.H"
+#include "fieldTypes.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+makePatchTypeFieldTypedefs(zoneAverage);
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //
