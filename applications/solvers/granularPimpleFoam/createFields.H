@@ -76,6 +76,14 @@ const dimensionedScalar thetaMin
 (
     granular::readPositiveOrDefault("thetaMin", sqr(dimVelocity), 1e-4, granularDict)
 );
+// solveTheta false freezes theta at its initial field (then nu is fixed too):
+// a creeping-flow mode for start-ups and comparisons, not the full model
+const bool solveTheta = granularDict.lookupOrDefault<bool>("solveTheta", true);
+if (!solveTheta)
+{
+    Info<< "solveTheta false: theta is frozen at its initial field" << nl;
+}
+
 // Diffusivity of theta, dp^2 k' [m2/s]
 const dimensionedScalar thetaDiffusivity("thetaDiffusivity", sqr(dp)*kPrime);
 
