@@ -69,13 +69,4 @@ fvOptions.correct(U);
 // The physical pressure
 p == p_rgh + gh;
 
-if (p_rgh.needReference())
-{
-    p += dimensionedScalar
-    (
-        "p",
-        p.dimensions(),
-        pRefValue - getRefCellValue(p, pRefCell)
-    );
-    p_rgh = p - gh;
-}
+#include "pRefCorrect.H"

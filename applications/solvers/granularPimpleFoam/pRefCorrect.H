@@ -1,0 +1,13 @@
+// A closed domain (no fixed-value p_rgh patch): p takes pRefValue at
+// pRefCell, and p_rgh follows.  Used at start-up and after each pressure
+// solve.
+if (p_rgh.needReference())
+{
+    p += dimensionedScalar
+    (
+        "p",
+        p.dimensions(),
+        pRefValue - getRefCellValue(p, pRefCell)
+    );
+    p_rgh = p - gh;
+}
