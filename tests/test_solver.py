@@ -191,3 +191,20 @@ def test_non_positive_parameter_is_fatal(tmp_path, keyword, dictpath, value):
 def test_help():
     proc = foam(["granularPimpleFoam", "-help"], Path("."))
     assert "-checkOperators" in proc.stdout
+
+
+def test_theta_runaway_stops_the_run(tmp_path):
+    """theta above thetaMax stops the run at once with a message naming theta,
+    thetaMax and the time, and no time directory is written for that time."""
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        tp["thetaMax"] = 0.55        # the heated layer reaches 0.63
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["endTime"] = 400
+        cd["writeInterval"] = 1
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    m = re.search(r"theta = (\S+) exceeds thetaMax = 0.55 at time (\S+)", proc.stdout)
+    assert m, proc.stdout[-2000:]
+    assert float(m.group(1)) > 0.55
+    assert not (case / m.group(2)).exists()

@@ -76,6 +76,19 @@ const dimensionedScalar thetaMin
 (
     granular::readPositiveOrDefault("thetaMin", sqr(dimVelocity), 1e-4, granularDict)
 );
+// Ceiling of theta: exceeding it is a failure (runaway heating), not a bound
+const dimensionedScalar thetaMax
+(
+    granular::readPositiveOrDefault("thetaMax", sqr(dimVelocity), 100, granularDict)
+);
+if (thetaMax.value() <= thetaMin.value())
+{
+    FatalIOErrorInFunction(granularDict)
+        << "Keyword thetaMax (" << thetaMax.value() << ") must exceed thetaMin ("
+        << thetaMin.value() << ")" << nl << "    in dictionary "
+        << granularDict.name() << exit(FatalIOError);
+}
+
 // solveTheta false freezes theta at its initial field (then nu is fixed too):
 // a creeping-flow mode for start-ups and comparisons, not the full model
 const bool solveTheta = granularDict.lookupOrDefault<bool>("solveTheta", true);

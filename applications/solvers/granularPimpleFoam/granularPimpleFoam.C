@@ -60,6 +60,7 @@ Usage
     mu              [0 0 0 0 0 0 0]  0.3;   // friction coefficient
     kPrime          [0 0 -1 0 0 0 0] 1;     // theta diffusivity / dp^2
     thetaMin        [0 2 -2 0 0 0 0] 1e-4;  // floor of theta (optional)
+    thetaMax        [0 2 -2 0 0 0 0] 100;   // exceeding it stops the run (optional)
     solveTheta      true;                   // false: theta frozen (optional)
     writeStrainRate true;                   // write gammaDot (optional)
     granularTemperatureCoeffs

@@ -46,6 +46,16 @@
         }
     }
     reduce(nFloor, sumOp<label>());
+
+    // Runaway: stop at once, before anything is written at this time
+    const scalar thetaPeak = gMax(theta.primitiveField());
+    if (thetaPeak > thetaMax.value())
+    {
+        FatalErrorInFunction
+            << "theta = " << thetaPeak << " exceeds thetaMax = "
+            << thetaMax.value() << " at time " << runTime.timeName() << nl << "    (runaway shear heating; see docs/numerics.md)."
+            << " The last complete write is kept." << exit(FatalError);
+    }
     theta.correctBoundaryConditions();
 
     Info<< "theta: min " << gMin(theta.primitiveField())
