@@ -3,6 +3,7 @@
 Modules:
     geometry  SiloGeometry, MeshResolution and its presets (coarse, standard, fine)
     mesh      make_silo_mesh: gmsh wedge mesh -> gmshToFoam (granularfoam-mesh)
+    case      setup_silo_case: the silo tutorial with overrides, meshed (granularfoam-setup)
     fits      Janssen and Walker wall stresses, fit_janssen, fit_walker, fit_silo
     results   readers of the granularWallStress tables and history
     plotting  Fig. 5 style wall stress, wall friction and sweep figures

@@ -14,6 +14,7 @@ from typing import Any, Sequence
 import numpy as np
 from foamlib import FoamFile
 
+from .case import resolve_parameter
 from .fits import SiloFit, fit_silo
 from .geometry import SiloGeometry
 from .plotting import plot_wall_friction, plot_wall_normal_stress
@@ -39,9 +40,11 @@ def case_density(case: str | Path) -> float | None:
     if "rho" not in f:
         return None
     rho = f["rho"]
-    # plain value or dimensioned (name dims value)
+    # plain value, dimensioned (dims value), or a $name of caseParameters
     value = getattr(rho, "value", rho)
-    return float(value)
+    if isinstance(value, tuple):
+        value = value[-1]
+    return float(resolve_parameter(case, value))
 
 
 def case_gravity(case: str | Path) -> float | None:

@@ -1,0 +1,174 @@
+"""Silo case set-up: the tutorial's parameter mechanism, overrides, validation."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import warnings
+
+import numpy as np
+import pytest
+from foamlib import FoamFile
+
+from conftest import REPO, foam
+from granularfoam.case import (PARAMETERS, check_overrides, parse_overrides,
+                               read_case_parameters, setup_silo_case, template_dir,
+                               write_case_parameters)
+from granularfoam.geometry import SiloGeometry
+
+TUTORIAL = REPO / "tutorials" / "granularPimpleFoam" / "silo"
+DICTS = ("constant/transportProperties", "0.orig/U", "0.orig/theta")
+
+
+def expanded(case, rel, tmp_path):
+    """The dictionary as OpenFOAM reads it (foamDictionary -expand), parsed by foamlib."""
+    proc = subprocess.run(["foamDictionary", "-expand", str(case / rel)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    out = tmp_path / (rel.replace("/", "_") + ".expanded")
+    out.write_text(proc.stdout)
+    return FoamFile(out)
+
+
+def _setup(dest, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)      # coarse: shear band warning
+        return setup_silo_case(dest, **kw)
+
+
+def check_dictionaries(case, params, tmp_path):
+    tp = expanded(case, "constant/transportProperties", tmp_path)
+    for name in ("rho", "dp", "mu", "kPrime"):
+        assert tp[name].value == pytest.approx(params[name]), name
+    coeffs = tp["granularTemperatureCoeffs"]
+    assert coeffs["eta0"].value == pytest.approx(params["eta0"])
+    assert coeffs["thetaStar"].value == pytest.approx(params["thetaStar"])
+    assert bool(tp["solveTheta"]) is params["solveTheta"]
+    u = expanded(case, "0.orig/U", tmp_path)["boundaryField"]
+    assert u['"(binWall|hopperWall)"']["slipLength"] == pytest.approx(
+        params["slipRatio"] * params["dp"])
+    kind, table = u["outlet"]["uniformValue"]
+    assert kind == "table"
+    assert table[-1][0] == pytest.approx(params["rampTime"])
+    assert np.allclose(table[-1][1], [0, 0, -params["vout"]])
+    theta = expanded(case, "0.orig/theta", tmp_path)
+    assert theta["internalField"] == pytest.approx(params["theta0"])
+
+
+def test_tutorial_dictionaries_read_by_foamlib_and_openfoam_agree(tmp_path):
+    assert template_dir() == TUTORIAL
+    params = read_case_parameters(TUTORIAL)
+    assert set(params) == set(PARAMETERS)
+    # Table 1 of the paper
+    assert params["mu"] == 0.3 and params["dp"] == 0.003 and params["slipRatio"] == 1
+    assert params["vout"] == pytest.approx(0.05) and params["thetaStar"] == 10
+    for rel in DICTS:
+        FoamFile(TUTORIAL / rel).as_dict()            # foamlib parses every file
+    check_dictionaries(TUTORIAL, params, tmp_path)
+
+
+@pytest.fixture(scope="module")
+def silo_case(tmp_path_factory):
+    dest = tmp_path_factory.mktemp("setup") / "silo"
+    geo = SiloGeometry(bin_height=1.2, outlet_diameter=0.12)
+    _setup(dest, mesh="coarse", geometry=geo,
+           overrides={"mu": 0.2, "slipRatio": 5, "vout": 0.02, "dp": 0.004,
+                      "theta0": 2.0, "solveTheta": False, "rampTime": 5},
+           control={"endTime": 0.3, "adjustTimeStep": False})
+    return dest, geo
+
+
+def test_overrides_reach_the_dictionaries_openfoam_reads(silo_case, tmp_path):
+    case, _ = silo_case
+    params = read_case_parameters(case)
+    assert params["mu"] == 0.2 and params["dp"] == 0.004 and params["vout"] == 0.02
+    assert params["slipRatio"] == pytest.approx(5)
+    assert params["slipLength"] == pytest.approx(0.02)
+    assert params["solveTheta"] is False and params["theta0"] == 2.0
+    assert params["kPrime"] == 1.0                      # untouched: the tutorial's
+    check_dictionaries(case, params, tmp_path)
+    for name in ("U", "p_rgh", "theta"):                # 0/ is a copy of 0.orig/
+        assert (case / "0" / name).read_text() == (case / "0.orig" / name).read_text()
+
+
+def test_case_is_meshed_with_the_geometry_and_ready(silo_case):
+    case, geo = silo_case
+    assert SiloGeometry.from_json(case / "geometry.json") == geo
+    assert (case / "constant" / "polyMesh" / "owner").is_file()
+    assert list(case.glob("*.foam"))
+    ctrl = FoamFile(case / "system" / "controlDict")
+    assert ctrl["endTime"] == 0.3 and ctrl["adjustTimeStep"] is False
+    # nothing of a previous run in the template comes along
+    assert not (case / "postProcessing").exists()
+    assert not list(case.glob("log.granularPimpleFoam*"))
+
+
+def test_dp_alone_keeps_the_slip_ratio(tmp_path):
+    case = tmp_path / "c"
+    shutil.copytree(TUTORIAL, case, ignore=shutil.ignore_patterns("0", "log.*"))
+    p = write_case_parameters(case, {"dp": 0.002})
+    assert p["slipRatio"] == pytest.approx(1) and p["slipLength"] == pytest.approx(0.002)
+    p = write_case_parameters(case, {"slipLength": 0.01})
+    assert p["slipRatio"] == pytest.approx(5)
+    assert read_case_parameters(case)["slipRatio"] == pytest.approx(5)
+
+
+@pytest.mark.parametrize("overrides, message", [
+    ({"mu": 0.2, "frictionCoefficient": 0.3}, "'frictionCoefficient'"),
+    ({"mu": "0.2"}, "'mu' must be a number"),
+    ({"vout": None}, "'vout' must be a number"),
+    ({"dp": True}, "'dp' must be a number"),
+    ({"mu": float("nan")}, "'mu' must be finite"),
+    ({"dp": -0.003}, "'dp' must be > 0"),
+    ({"slipRatio": -1}, "'slipRatio' must be >= 0"),
+    ({"solveTheta": 1}, "'solveTheta' must be true or false"),
+    ({"slipRatio": 1, "slipLength": 0.003}, "not both"),
+])
+def test_bad_overrides_raise_before_anything_is_written(tmp_path, overrides, message):
+    dest = tmp_path / "c"
+    with pytest.raises(ValueError, match=message):
+        setup_silo_case(dest, overrides=overrides)
+    assert not dest.exists()
+
+
+def test_existing_destination_and_unknown_control_entry(silo_case, tmp_path):
+    case, _ = silo_case
+    with pytest.raises(FileExistsError):
+        setup_silo_case(case)
+    with pytest.raises(ValueError, match="'endtime'"):
+        _setup(tmp_path / "c", control={"endtime": 1})
+
+
+def test_command_line_values_are_parsed_and_checked():
+    assert parse_overrides(["mu=0.2", "solveTheta=off", "vout=0"]) == {
+        "mu": 0.2, "solveTheta": False, "vout": 0.0}
+    assert check_overrides({}) == {}
+    with pytest.raises(ValueError, match="'mu' must be a number"):
+        parse_overrides(["mu=abc"])
+    with pytest.raises(ValueError, match="'nu'"):
+        parse_overrides(["nu=1"])
+
+
+def test_granularfoam_setup_cli(tmp_path):
+    bad = subprocess.run(["granularfoam-setup", str(tmp_path / "x"), "--set", "mu=high"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "'mu' must be a number" in bad.stderr
+    assert not (tmp_path / "x").exists()
+    ok = subprocess.run(["granularfoam-setup", str(tmp_path / "c"), "--set", "mu=0.25",
+                         "--control", "endTime=1"], capture_output=True, text=True)
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert "mu = 0.25" in ok.stdout
+    assert read_case_parameters(tmp_path / "c")["mu"] == 0.25
+
+
+def test_tutorial_allrun_still_runs(tmp_path):
+    """./Allrun of the tutorial (mesh + solver), cut to a few time steps."""
+    case = tmp_path / "silo"
+    shutil.copytree(TUTORIAL, case, ignore=shutil.ignore_patterns(
+        "0", "log.*", "postProcessing", "polyMesh", "[1-9]*", "0.[0-9]*"))
+    with FoamFile(case / "system" / "controlDict") as f:
+        f["endTime"] = 0.05
+    foam(["./Allrun"], case, log="log.Allrun.test")
+    log = (case / "log.granularPimpleFoam").read_text()
+    assert log.rstrip().endswith("End")
+    assert (case / "silo.foam").is_file()
