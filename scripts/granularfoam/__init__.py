@@ -4,6 +4,7 @@ Modules:
     geometry  SiloGeometry, MeshResolution and its presets (coarse, standard, fine)
     mesh      make_silo_mesh: gmsh wedge mesh -> gmshToFoam (granularfoam-mesh)
     case      setup_silo_case: the silo tutorial with overrides, meshed (granularfoam-setup)
+    run       run_case: serial or MPI run with progress from the log (granularfoam-run)
     fits      Janssen and Walker wall stresses, fit_janssen, fit_walker, fit_silo
     results   readers of the granularWallStress tables and history
     plotting  Fig. 5 style wall stress, wall friction and sweep figures

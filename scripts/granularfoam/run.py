@@ -1,0 +1,327 @@
+"""Run a case's solver, serial or on MPI ranks, with progress read from its log.
+
+``run_case(case, np=2)`` decomposes, runs ``mpirun -np 2 <solver> -parallel``
+and reconstructs; the solver's output goes to ``log.<solver>`` in the case,
+and its progress (simulated time against endTime, wall time, an estimate of
+the time left) is parsed from that log while it grows.  On a terminal the
+progress is one line updated in place, otherwise a plain line every
+``interval`` seconds.  ``granularfoam-run CASE [-np N]`` is the command line.
+
+The solver is started with subprocess rather than foamlib's ``FoamCase.run``
+because the log has to be read while the solver writes it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time as _time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Callable, Sequence, TextIO
+
+from foamlib import FoamCase, FoamFile
+
+_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_TIME = re.compile(rf"^Time = ({_NUM})\s*$")
+_EXEC = re.compile(rf"^ExecutionTime = ({_NUM}) s\s+ClockTime = ({_NUM}) s")
+_DT = re.compile(rf"^deltaT = ({_NUM})\s*$")
+_COURANT = re.compile(rf"^Courant Number mean: ({_NUM}) max: ({_NUM})")
+
+
+class RunError(RuntimeError):
+    """A step of the run failed; the message has the command, exit status and log tail."""
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where a run is: simulated time [s] of start, now and end, steps, wall time [s]."""
+
+    start_time: float
+    end_time: float
+    time: float | None = None            # latest 'Time = ' of the log
+    steps: int = 0                       # 'Time = ' lines seen
+    wall_time: float = 0.0               # since the solver was started
+    clock_time: float | None = None      # the solver's own ClockTime
+    delta_t: float | None = None
+    courant_max: float | None = None
+    finished: bool = False
+
+    @property
+    def fraction(self) -> float:
+        """Simulated fraction of [start_time, end_time], 0 ... 1."""
+        if self.time is None or self.end_time <= self.start_time:
+            return 0.0
+        f = (self.time - self.start_time) / (self.end_time - self.start_time)
+        return min(max(f, 0.0), 1.0)
+
+    @property
+    def remaining(self) -> float | None:
+        """Wall time left [s] at the rate so far (None before any progress)."""
+        f = self.fraction
+        if f <= 0 or self.wall_time <= 0:
+            return None
+        return self.wall_time * (1 - f) / f
+
+    def line(self) -> str:
+        """One line: 't = 1.2 / 10 s (12%), step 40, wall 3 s, left ~22 s'."""
+        t = "-" if self.time is None else f"{self.time:.6g}"
+        parts = [f"t = {t} / {self.end_time:g} s ({100 * self.fraction:3.0f}%)",
+                 f"step {self.steps}", f"wall {_duration(self.wall_time)}"]
+        if self.delta_t is not None:
+            parts.append(f"dt {self.delta_t:.3g} s")
+        if self.courant_max is not None:
+            parts.append(f"Co max {self.courant_max:.3g}")
+        if self.finished:
+            parts.append("done")
+        elif self.remaining is not None:
+            parts.append(f"left ~{_duration(self.remaining)}")
+        return ", ".join(parts)
+
+
+def _duration(seconds: float) -> str:
+    s = int(round(seconds))
+    if s < 60:
+        return f"{s} s"
+    if s < 3600:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s // 3600} h {s % 3600 // 60:02d} min"
+
+
+@dataclass
+class LogMonitor:
+    """Follows a growing solver log and keeps its latest :class:`Progress`."""
+
+    path: Path
+    progress: Progress
+    _pos: int = 0
+    _partial: str = field(default="", repr=False)
+
+    def feed(self, text: str) -> Progress:
+        """Parse more log text (complete lines only; a partial line is kept)."""
+        text = self._partial + text
+        lines = text.split("\n")
+        self._partial = lines.pop()
+        p = self.progress
+        for line in lines:
+            line = line.strip()
+            if m := _TIME.match(line):
+                p = replace(p, time=float(m.group(1)), steps=p.steps + 1)
+            elif m := _EXEC.match(line):
+                p = replace(p, clock_time=float(m.group(2)))
+            elif m := _DT.match(line):
+                p = replace(p, delta_t=float(m.group(1)))
+            elif m := _COURANT.match(line):
+                p = replace(p, courant_max=float(m.group(2)))
+        self.progress = p
+        return p
+
+    def update(self, wall_time: float) -> Progress:
+        """Read what the log has gained since the last call."""
+        if self.path.is_file():
+            with open(self.path, errors="replace") as f:
+                f.seek(self._pos)
+                text = f.read()
+                self._pos = f.tell()
+            self.feed(text)
+        self.progress = replace(self.progress, wall_time=wall_time)
+        return self.progress
+
+
+class ProgressPrinter:
+    """Prints progress: one line rewritten in place on a TTY, plain lines otherwise."""
+
+    def __init__(self, stream: TextIO | None = None, interval: float = 10.0,
+                 prefix: str = "") -> None:
+        self.stream = sys.stdout if stream is None else stream
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.interval = interval
+        self.prefix = prefix
+        self._last = -float("inf")
+
+    def __call__(self, p: Progress) -> None:
+        text = self.prefix + p.line()
+        if self.tty:                       # carriage return, clear the line, rewrite
+            self.stream.write("\r\033[K" + text + ("\n" if p.finished else ""))
+            self.stream.flush()
+        elif p.finished or p.wall_time - self._last >= self.interval:
+            self._last = p.wall_time
+            self.stream.write(text + "\n")
+            self.stream.flush()
+
+
+def _env(case: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PWD"] = str(case.resolve())      # else OpenFOAM warns 'PWD is not the cwd()'
+    return env
+
+
+def _tail(path: Path, n: int = 30) -> str:
+    if not path.is_file():
+        return ""
+    return "\n".join(path.read_text(errors="replace").splitlines()[-n:])
+
+
+def _run_step(args: list[str], case: Path, log: Path) -> None:
+    with open(log, "w") as out:
+        proc = subprocess.run(args, cwd=case, stdout=out, stderr=subprocess.STDOUT,
+                              env=_env(case))
+    if proc.returncode != 0:
+        raise RunError(f"{' '.join(args)} failed in {case} (exit {proc.returncode}); "
+                       f"{log.name}:\n{_tail(log)}")
+
+
+def mpirun_command(np: int, args: Sequence[str]) -> list[str]:
+    """``mpirun -np N --oversubscribe <args> -parallel`` (as root: allowed by etc/bashrc)."""
+    return ["mpirun", "-np", str(np), "--oversubscribe", *args, "-parallel"]
+
+
+def start_time_of(case: Path) -> float:
+    """The time a run of the case starts from (startFrom latestTime or startTime)."""
+    ctrl = FoamFile(case / "system" / "controlDict")
+    start_from = ctrl.get("startFrom", "startTime")
+    if start_from == "latestTime":
+        times = FoamCase(case)
+        return float(times[-1].time) if len(times) else 0.0
+    if start_from == "firstTime":
+        times = FoamCase(case)
+        return float(times[0].time) if len(times) else 0.0
+    return float(ctrl.get("startTime", 0.0))
+
+
+def _written_times(folder: Path, after: float) -> list[float]:
+    """Time folders in ``folder`` later than ``after``."""
+    times = []
+    for d in folder.iterdir() if folder.is_dir() else ():
+        try:
+            t = float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir() and t > after:
+            times.append(t)
+    return sorted(times)
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A finished run: the case, solver, ranks, its log and the last progress."""
+
+    case: Path
+    solver: str
+    np: int
+    log: Path
+    progress: Progress
+
+
+def run_case(case: str | Path, np: int = 1, log: str | Path | None = None,
+             progress: Callable[[Progress], None] | bool | None = True,
+             solver: str | None = None, interval: float = 10.0,
+             poll: float = 0.5, timeout: float | None = None) -> RunResult:
+    """Run the case's solver (controlDict ``application``) to its endTime.
+
+    np > 1: ``decomposePar -force`` with numberOfSubdomains = np, ``mpirun -np
+    np <solver> -parallel``, ``reconstructPar`` (logs log.decomposePar,
+    log.reconstructPar; reconstructPar only if the run wrote a time).  log: the solver's log (default ``log.<solver>`` in
+    the case; a relative path is taken in the case).  progress: True prints it
+    (a line updated in place on a TTY, else every ``interval`` s), a callable
+    is given each :class:`Progress`, False/None is silent.  poll: how often
+    the log is read [s].  timeout [s]: kill the solver after it.  Raises
+    RunError (with the log tail) if a step fails.
+    """
+    case = Path(case)
+    if not (case / "system" / "controlDict").is_file():
+        raise FileNotFoundError(f"{case / 'system' / 'controlDict'} missing: not a case")
+    if np < 1:
+        raise ValueError(f"np must be >= 1, got {np!r}")
+    ctrl = FoamFile(case / "system" / "controlDict")
+    solver = solver or str(ctrl["application"])
+    log_path = case / (log or f"log.{solver}")
+    report: Callable[[Progress], None] | None
+    if progress is True:
+        report = ProgressPrinter(interval=interval, prefix=f"{solver}: ")
+    elif callable(progress):
+        report = progress
+    else:
+        report = None
+    if np > 1:
+        with FoamFile(case / "system" / "decomposeParDict") as d:
+            d["numberOfSubdomains"] = np
+        _run_step(["decomposePar", "-force"], case, case / "log.decomposePar")
+        cmd = mpirun_command(np, [solver])
+    else:
+        cmd = [solver]
+    monitor = LogMonitor(log_path, Progress(start_time=start_time_of(case),
+                                            end_time=float(ctrl["endTime"])))
+    t0 = _time.monotonic()
+    with open(log_path, "w") as out:
+        proc = subprocess.Popen(cmd, cwd=case, stdout=out, stderr=subprocess.STDOUT,
+                                env=_env(case))
+        try:
+            while True:
+                try:
+                    proc.wait(timeout=poll)
+                    break
+                except subprocess.TimeoutExpired:
+                    pass
+                p = monitor.update(_time.monotonic() - t0)
+                if report:
+                    report(p)
+                if timeout is not None and p.wall_time > timeout:
+                    proc.kill()
+                    proc.wait()
+                    raise RunError(f"{' '.join(cmd)} in {case}: killed after "
+                                   f"{timeout:g} s; {log_path.name}:\n{_tail(log_path)}")
+        except BaseException:
+            if proc.poll() is None:
+                proc.terminate()
+                proc.wait()
+            raise
+    p = monitor.update(_time.monotonic() - t0)
+    ok = proc.returncode == 0
+    p = replace(p, finished=ok)
+    if report:
+        report(p)
+    if not ok:
+        raise RunError(f"{' '.join(cmd)} failed in {case} (exit {proc.returncode}) at "
+                       f"t = {p.time}; {log_path.name}:\n{_tail(log_path)}")
+    if np > 1 and _written_times(case / "processor0", monitor.progress.start_time):
+        _run_step(["reconstructPar", "-newTimes"], case, case / "log.reconstructPar")
+    return RunResult(case=case, solver=solver, np=np, log=log_path, progress=p)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """granularfoam-run: run a case's solver, serial or in parallel, showing progress."""
+    p = argparse.ArgumentParser(
+        prog="granularfoam-run",
+        description="Run the solver of CASE (controlDict application) to endTime, "
+                    "serial or with MPI (decomposePar, mpirun -parallel, reconstructPar), "
+                    "printing progress parsed from its log.  Needs etc/bashrc's "
+                    "environment.")
+    p.add_argument("case", type=Path, help="case folder")
+    p.add_argument("-np", type=int, default=1, help="MPI ranks (default: %(default)s)")
+    p.add_argument("--solver", default=None, help="default: controlDict's application")
+    p.add_argument("--log", default=None, help="solver log (default: log.<solver>)")
+    p.add_argument("--interval", type=float, default=10.0,
+                   help="seconds between progress lines when not on a terminal "
+                        "(default: %(default)s)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    args = p.parse_args(argv)
+    if args.np < 1:
+        p.error("-np must be >= 1")
+    try:
+        r = run_case(args.case, args.np, args.log, progress=not args.quiet,
+                     solver=args.solver, interval=args.interval)
+    except (FileNotFoundError, RunError) as e:
+        print(f"\ngranularfoam-run: {e}", file=sys.stderr)
+        return 1
+    print(f"{r.case}: {r.solver} finished at t = {r.progress.time} s "
+          f"({r.progress.steps} steps, {r.np} rank(s), "
+          f"{_duration(r.progress.wall_time)}); log {r.log}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
