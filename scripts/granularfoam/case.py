@@ -183,6 +183,17 @@ def write_case_parameters(case: str | Path,
     return params
 
 
+def write_top_inflow(case: str | Path, geometry: SiloGeometry, vout: float) -> None:
+    """Write caseParameters' Utop = (0 0 -vout (r_outlet/R_bin)^2) [m/s].
+
+    The material that leaves is replaced at the top as a plug: the same
+    volume flux as the outlet's (the planar wedge's patch areas scale as r^2).
+    """
+    ratio = (geometry.outlet_radius / geometry.bin_radius) ** 2
+    with FoamFile(Path(case) / PARAMETERS_FILE) as f:
+        f["Utop"] = [0.0, 0.0, -vout * ratio if vout else 0.0]
+
+
 def write_control(case: str | Path, control: Mapping[str, Any]) -> None:
     """Set top-level entries of system/controlDict (endTime, deltaT, ...).
 
@@ -251,6 +262,7 @@ def setup_silo_case(dest: str | Path, mesh: str | MeshResolution = "coarse",
         shutil.rmtree(dest)
     _copy_template(template, dest)
     params = write_case_parameters(dest, overrides)
+    write_top_inflow(dest, geometry, float(params["vout"]))
     if control:
         write_control(dest, control)
     make_silo_mesh(dest, geometry, mesh, dp=float(params["dp"]))

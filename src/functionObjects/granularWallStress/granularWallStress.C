@@ -312,7 +312,13 @@ Foam::functionObjects::granularWallStress::granularWallStress
         dict.lookupOrDefault<word>("shearStressName", "wallShearStress")
     ),
     rhoDict_(0),
-    hasRhoDict_(false)
+    hasRhoDict_(false),
+    steadyTolerance_(0),
+    steadyInterval_(10),
+    steadyAfter_(0),
+    steadyRefTime_(-1),
+    steadyRef_(),
+    steadyReached_(false)
 {
     read(dict);
 
@@ -412,6 +418,18 @@ bool Foam::functionObjects::granularWallStress::read(const dictionary& dict)
                 << exit(FatalIOError);
         }
     }
+
+    steadyTolerance_ = dict.lookupOrDefault<scalar>("steadyTolerance", 0);
+    steadyInterval_ = dict.lookupOrDefault<scalar>("steadyInterval", 10);
+    steadyAfter_ = dict.lookupOrDefault<scalar>("steadyAfter", 0);
+    if (steadyTolerance_ > 0 && !(steadyInterval_ > 0))
+    {
+        FatalIOErrorInFunction(dict)
+            << "steadyInterval " << steadyInterval_ << ": must be > 0 [s]"
+            << exit(FatalIOError);
+    }
+    steadyRefTime_ = -1;
+    steadyReached_ = false;
 
     Info<< type() << " " << name() << ": wall patches";
     for (const label patchi : patchIDs_)
@@ -551,7 +569,79 @@ bool Foam::functionObjects::granularWallStress::execute()
         file() << endl;
     }
 
+    checkSteady(sigmaN);
+
     return true;
+}
+
+
+void Foam::functionObjects::granularWallStress::checkSteady
+(
+    const volScalarField& sigmaN
+)
+{
+    if (steadyTolerance_ <= 0 || steadyReached_)
+    {
+        return;
+    }
+
+    const scalar t = time_.value();
+    if (t < steadyAfter_ - 0.5*time_.deltaTValue())
+    {
+        return;
+    }
+
+    const label nPatches = patchIDs_.size();
+
+    if (steadyRefTime_ >= 0)
+    {
+        if (t - steadyRefTime_ < steadyInterval_ - 0.5*time_.deltaTValue())
+        {
+            return;
+        }
+
+        // Largest change of sigma_n over the interval, relative to the
+        // largest |sigma_n| on the selected walls
+        scalar maxChange = 0;
+        scalar maxSigma = 0;
+        forAll(patchIDs_, i)
+        {
+            const scalarField& s = sigmaN.boundaryField()[patchIDs_[i]];
+            forAll(s, facei)
+            {
+                maxChange = max(maxChange, mag(s[facei] - steadyRef_[i][facei]));
+                maxSigma = max(maxSigma, mag(s[facei]));
+            }
+        }
+        reduce(maxChange, maxOp<scalar>());
+        reduce(maxSigma, maxOp<scalar>());
+        const scalar change = maxChange/max(maxSigma, VSMALL);
+
+        Info<< type() << " " << name() << " steady check: sigma_n changed by "
+            << change << " of its maximum over the last "
+            << (t - steadyRefTime_) << " s (tolerance " << steadyTolerance_
+            << ")" << endl;
+
+        if (change < steadyTolerance_)
+        {
+            Info<< type() << " " << name() << ": steady state reached at t = "
+                << time_.timeName() << "; writing and ending the run" << nl
+                << endl;
+            steadyReached_ = true;
+
+            Time& runTime = const_cast<Time&>(time_);
+            runTime.writeAndEnd();
+            runTime.run();
+            return;
+        }
+    }
+
+    steadyRef_.setSize(nPatches);
+    forAll(patchIDs_, i)
+    {
+        steadyRef_[i] = sigmaN.boundaryField()[patchIDs_[i]];
+    }
+    steadyRefTime_ = t;
 }
 
 

@@ -119,7 +119,15 @@ Usage
         shearStressName  | name of the shear stress field   | no | wallShearStress
         writePrecision | digits of the output files         | no | writePrecision
         log      | log to standard output                   | no       | yes
+        steadyTolerance | end the run when sigma_n changes by less than this fraction of its maximum over steadyInterval (0: off) | no | 0
+        steadyInterval | the interval of the steady check [s]  | no       | 10
+        steadyAfter | no steady check before this time [s]     | no       | 0
     \endtable
+
+    Steady state: with steadyTolerance > 0, every steadyInterval seconds of
+    simulated time (from steadyAfter on) the largest change of sigma_n on the
+    selected walls since the last check, divided by the largest |sigma_n|, is
+    logged; when it is below steadyTolerance the run writes and ends.
 
     An unknown patch (or wildcard/group selecting nothing) or a non-wall
     patch in \c patches stops with an error naming it. Use the group
@@ -195,6 +203,26 @@ class granularWallStress
         //- Whether the function object dictionary gives rho
         bool hasRhoDict_;
 
+        // Steady-state criterion (off if steadyTolerance_ <= 0)
+
+            //- Tolerance on the relative change of sigma_n over an interval
+            scalar steadyTolerance_;
+
+            //- The interval [s]
+            scalar steadyInterval_;
+
+            //- No check before this time [s] (e.g. the end of a ramp)
+            scalar steadyAfter_;
+
+            //- Time of the reference profile, -1 if none
+            scalar steadyRefTime_;
+
+            //- Reference sigma_n of each selected patch
+            List<scalarField> steadyRef_;
+
+            //- The criterion has been met (and the run ended)
+            bool steadyReached_;
+
 
     // Private Member Functions
 
@@ -209,6 +237,9 @@ class granularWallStress
 
         //- Gather the table of patch patchi on the master and write it
         void writeTable(const label patchi) const;
+
+        //- Check the steady-state criterion; end the run when it is met
+        void checkSteady(const volScalarField& sigmaN);
 
         //- No copy construct
         granularWallStress(const granularWallStress&) = delete;
