@@ -236,8 +236,8 @@ def make_silo_mesh(case_dir: str | Path, geometry: SiloGeometry | None = None,
     geometry = SiloGeometry() if geometry is None else geometry
     if isinstance(resolution, str):
         resolution = MeshResolution.preset(resolution)
-    if not dp > 0:
-        raise ValueError(f"dp must be positive, got {dp!r} m")
+    if not (isinstance(dp, (int, float)) and math.isfinite(dp) and dp > 0):
+        raise ValueError(f"dp must be a positive number, got {dp!r} m")
     if shutil.which("gmshToFoam") is None:
         raise RuntimeError("gmshToFoam not found: source etc/bashrc first")
     resolution.check_shear_band(geometry, dp)
@@ -303,6 +303,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                                 wedge_angle=args.wedge_angle)
     except ValueError as e:
         p.error(str(e))
+    if not (math.isfinite(args.dp) and args.dp > 0):
+        p.error(f"--dp must be a positive number, got {args.dp!r} m")
     res = MeshResolution.preset(args.resolution)
     with warnings.catch_warnings():
         warnings.simplefilter("always")

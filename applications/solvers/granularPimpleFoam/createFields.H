@@ -157,3 +157,6 @@ mesh.setFluxRequired(p_rgh.name());
 
 #include "createMRF.H"
 #include "createFvOptions.H"
+
+// The initial fields must be finite (a binary file can hold a NaN)
+#include "checkFields.H"

@@ -159,6 +159,8 @@ int main(int argc, char *argv[])
             }
         }
 
+        #include "checkFields.H"
+
         runTime.write();
 
         runTime.printExecutionTime(Info);

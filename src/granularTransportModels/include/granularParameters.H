@@ -27,6 +27,8 @@ Description
 
 #include "dimensionedScalar.H"
 #include "dictionary.H"
+#include "error.H"
+#include "stringOps.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -51,7 +53,34 @@ inline dimensionedScalar readPositive
             << exit(FatalIOError);
     }
 
-    dimensionedScalar value(name, dims, dict);
+    // Read with the errors thrown, so that a non-number or wrong dimensions
+    // are reported with the keyword (OpenFOAM's message names the token)
+    dimensionedScalar value(name, dims, Zero);
+    string reason;
+    {
+        const bool throwingError = FatalError.throwExceptions();
+        const bool throwingIOerr = FatalIOError.throwExceptions();
+        try
+        {
+            value = dimensionedScalar(name, dims, dict);
+        }
+        catch (const Foam::error& err)
+        {
+            reason = stringOps::trimRight(err.message());
+        }
+        FatalError.throwExceptions(throwingError);
+        FatalIOError.throwExceptions(throwingIOerr);
+    }
+
+    if (!reason.empty())
+    {
+        FatalIOErrorInFunction(dict)
+            << "Keyword " << name << " must be a number > 0 " << dims
+            << ", but its entry cannot be read:" << nl << "    "
+            << reason.c_str() << nl
+            << "    in dictionary " << dict.name() << nl
+            << exit(FatalIOError);
+    }
 
     if (!(value.value() > 0))
     {

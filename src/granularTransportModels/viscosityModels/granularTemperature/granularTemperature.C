@@ -43,6 +43,23 @@ void Foam::viscosityModels::granularTemperature::readCoeffs
 }
 
 
+namespace
+{
+    // Before the first time step a bad theta comes from the initial file:
+    // name it in the error message
+    void initialFileNote(const Foam::volScalarField& theta)
+    {
+        const Foam::Time& runTime = theta.time();
+        if (runTime.timeIndex() == runTime.startTimeIndex())
+        {
+            Foam::FatalError
+                << Foam::nl << "    in the initial field, file "
+                << theta.objectPath();
+        }
+    }
+}
+
+
 const Foam::volScalarField&
 Foam::viscosityModels::granularTemperature::theta() const
 {
@@ -79,8 +96,9 @@ Foam::viscosityModels::granularTemperature::theta() const
         FatalErrorInFunction
             << "Field " << thetaName_ << " must be > 0 everywhere, but is "
             << theta[bad] << " in cell " << bad << " at "
-            << mesh.C()[bad] << " (time " << mesh.time().timeName() << ")"
-            << exit(FatalError);
+            << mesh.C()[bad] << " (time " << mesh.time().timeName() << ")";
+        initialFileNote(theta);
+        FatalError<< exit(FatalError);
     }
     forAll(theta.boundaryField(), patchi)
     {
@@ -94,8 +112,9 @@ Foam::viscosityModels::granularTemperature::theta() const
                     << " but is " << pf[facei] << " on face " << facei
                     << " of patch " << pf.patch().name() << " at "
                     << pf.patch().Cf()[facei]
-                    << " (time " << mesh.time().timeName() << ")"
-                    << exit(FatalError);
+                    << " (time " << mesh.time().timeName() << ")";
+                initialFileNote(theta);
+                FatalError<< exit(FatalError);
             }
         }
     }
