@@ -1,0 +1,216 @@
+"""Checks of a silo run that cannot be tuned: is it steady, does it balance.
+
+- steady: the log of granularWallStress's steady criterion;
+- force balance: the weight of the material against the vertical forces on
+  the walls, the outlet and the top, from OpenFOAM's own ``forces`` function
+  object (pressure + viscous), and the walls' share also from granularWallStress;
+- mass balance: the volume flux out of the outlet against the flux in at the top;
+- bounds: the fraction of bin and hopper cells at thetaMin and at nuMax;
+- shape: Janssen-like saturation in the bin, the maximum near the transition,
+  decay toward the outlet.
+
+Command line: ``granularfoam-check CASE [--json FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+from foamlib import FoamCase, FoamFile
+
+from .geometry import SiloGeometry
+from .results import read_history, read_wall_profile
+
+G = 9.81
+
+
+def _numbers(line: str) -> list[float]:
+    return [float(v) for v in line.replace("(", " ").replace(")", " ").split()]
+
+
+def last_row(path: str | Path) -> list[float]:
+    """The last data row of an OpenFOAM postProcessing .dat file, parentheses removed."""
+    rows = [l for l in Path(path).read_text().splitlines()
+            if l.strip() and not l.lstrip().startswith("#")]
+    if not rows:
+        raise ValueError(f"{path}: no data rows")
+    return _numbers(rows[-1])
+
+
+def _latest_dat(case: Path, name: str, file: str) -> Path:
+    base = case / "postProcessing" / name
+    files = sorted(base.glob(f"*/{file}"), key=lambda p: float(p.parent.name))
+    if not files:
+        raise FileNotFoundError(f"no {file} under {base}")
+    return files[-1]
+
+
+def geometry_of(case: str | Path) -> SiloGeometry:
+    """The silo geometry a case was meshed with (geometry.json)."""
+    return SiloGeometry.from_json(Path(case) / "geometry.json")
+
+
+def steady_time(case: str | Path, log: str = "log.granularPimpleFoam") -> float | None:
+    """The time at which granularWallStress declared the steady state, or None."""
+    text = (Path(case) / log).read_text(errors="replace")
+    m = re.search(r"steady state reached at t = (\S+);", text)
+    return float(m.group(1)) if m else None
+
+
+def _rho(case: Path) -> float:
+    with FoamFile(case / "caseParameters") as f:
+        return float(f["rho"])
+
+
+def mesh_volume(case: str | Path) -> float:
+    """Total cell volume [m3] (checkMesh's figure in log.checkMesh if present)."""
+    log = Path(case) / "log.checkMesh"
+    if log.exists():
+        m = re.search(r"Total volume = (\S+)\.?\s", log.read_text())
+        if m:
+            return float(m.group(1).rstrip("."))
+    out = subprocess.run(["checkMesh", "-case", str(case), "-constant", "-noTopology"],
+                         capture_output=True, text=True, check=True).stdout
+    m = re.search(r"Total volume = (\S+)", out)
+    if not m:
+        raise RuntimeError("checkMesh printed no total volume")
+    return float(m.group(1).rstrip("."))
+
+
+def force_balance(case: str | Path) -> dict[str, float]:
+    """Vertical force balance [N] of the latest write: walls + outlet + top = weight.
+
+    The forces function objects give the force of the material on each patch
+    group; at a steady state (momentum flux negligible) their sum is the
+    weight rho g V, pointing down.
+    """
+    case = Path(case)
+    rho = _rho(case)
+    weight = rho * G * mesh_volume(case)
+    fz = {name: last_row(_latest_dat(case, f"forces{name}", "force.dat"))[3]
+          for name in ("Walls", "Outlet", "Top")}
+    # granularWallStress's own integral of the walls (history: Fn + Ft per patch)
+    hist = read_history(case)
+    cols = hist.columns
+    walls_fo = sum(cols[f"{p}:{c}_z"][-1] for p in ("binWall", "hopperWall")
+                   for c in ("Fn", "Ft"))
+    total = fz["Walls"] + fz["Outlet"] + fz["Top"]
+    return {
+        "weight": weight,
+        "walls": -fz["Walls"], "outlet": -fz["Outlet"], "top": -fz["Top"],
+        "walls_granularWallStress": -walls_fo,
+        "residual": (-total - weight) / weight,
+        "walls_difference": (walls_fo - fz["Walls"]) / weight,
+    }
+
+
+def mass_balance(case: str | Path) -> dict[str, float]:
+    """Volume fluxes [m3/s] out of the outlet and in at the top (latest write)."""
+    case = Path(case)
+    out = last_row(_latest_dat(case, "fluxOutlet", "surfaceFieldValue.dat"))[1]
+    top = last_row(_latest_dat(case, "fluxTop", "surfaceFieldValue.dat"))[1]
+    return {"outflow": out, "inflow": -top,
+            "residual": (out + top) / max(abs(out), 1e-300)}
+
+
+def _cell_centres(case: Path, time: str) -> np.ndarray:
+    c = FoamCase(case)
+    if not (case / time / "C").exists():
+        subprocess.run(["postProcess", "-case", str(case), "-func", "writeCellCentres",
+                        "-time", time], capture_output=True, check=True)
+    return np.asarray(c[time]["C"].internal_field, dtype=float)
+
+
+def bounds_report(case: str | Path, time: str | None = None) -> dict[str, Any]:
+    """Fractions of bin and hopper cells at thetaMin and at nuMax."""
+    case = Path(case)
+    c = FoamCase(case)
+    time = time or str(c[-1].name)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        theta_min = float(tp["thetaMin"].value)
+        nu_max = float(tp["granularTemperatureCoeffs"]["nuMax"].value)
+    theta = np.asarray(c[time]["theta"].internal_field, dtype=float)
+    nu = np.asarray(c[time]["nu"].internal_field, dtype=float)
+    z = _cell_centres(case, time)[:, 2]
+    zt = geometry_of(case).hopper_height
+    out: dict[str, Any] = {"time": time, "thetaMin": theta_min, "nuMax": nu_max}
+    for zone, m in (("bin", z > zt), ("hopper", z <= zt)):
+        out[zone] = {
+            "cells": int(m.sum()),
+            "at_thetaMin": float(np.mean(theta[m] <= theta_min * (1 + 1e-9))),
+            "at_nuMax": float(np.mean(nu[m] >= nu_max * (1 - 1e-9))),
+            "theta_range": [float(theta[m].min()), float(theta[m].max())],
+            "nu_range": [float(nu[m].min()), float(nu[m].max())],
+        }
+    return out
+
+
+def profile_shape(case: str | Path, time: str | None = None) -> dict[str, Any]:
+    """The qualitative shape of the wall normal stress profile.
+
+    bin_saturates: in the bin, sigma_n grows with depth but less in the lower
+    half than in the upper half, and stays below half the hydrostatic value;
+    peak_near_transition: the largest sigma_n lies within 0.3 hopper heights
+    of the transition; decays_to_outlet: sigma_n at the lowest wall face is
+    below 0.3 of the maximum.
+    """
+    case = Path(case)
+    g = geometry_of(case)
+    prof = read_wall_profile(case, time)
+    rho = _rho(case)
+    zt, H = g.hopper_height, g.free_surface_height
+    z, s = prof.z, prof.sigma_n
+    b = z > zt
+
+    def at(zq: float) -> float:
+        return float(np.interp(zq, z[b], s[b]))
+
+    top, mid, bottom = at(H - 0.05), at(0.5 * (zt + H)), at(zt + 0.05)
+    hydro = rho * G * (H - zt - 0.05)
+    i = int(np.argmax(s))
+    return {
+        "sigma_bin": [top, mid, bottom],
+        "bin_saturates": bool(bottom > mid > top and (bottom - mid) < (mid - top)
+                              and bottom < 0.5 * hydro),
+        "z_max": float(z[i]), "sigma_max": float(s[i]),
+        "peak_near_transition": bool(abs(z[i] - zt) < 0.3 * zt),
+        "sigma_outlet": float(s[0]),
+        "decays_to_outlet": bool(s[0] < 0.3 * s[i]),
+    }
+
+
+def check_silo(case: str | Path) -> dict[str, Any]:
+    """All the checks of a finished silo run."""
+    case = Path(case)
+    return {
+        "steady_time": steady_time(case),
+        "force_balance": force_balance(case),
+        "mass_balance": mass_balance(case),
+        "bounds": bounds_report(case),
+        "shape": profile_shape(case),
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="granularfoam-check", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("case", type=Path)
+    ap.add_argument("--json", type=Path, help="write the checks to this file")
+    args = ap.parse_args(argv)
+    result = check_silo(args.case)
+    text = json.dumps(result, indent=2)
+    print(text)
+    if args.json:
+        args.json.write_text(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

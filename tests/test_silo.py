@@ -1,0 +1,89 @@
+"""The silo tutorial on the coarse mesh, from rest to a steady discharge,
+serial and on 2 MPI ranks (issue: silo numerics).
+
+Checks what cannot be tuned: the run ends by the steady criterion; the
+weight of the material equals the vertical forces on walls + outlet + top
+(OpenFOAM's forces function object, and granularWallStress for the walls);
+outflow equals inflow; no cell sits at thetaMin or nuMax; the wall normal
+stress has the paper's shape; serial equals parallel.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import REPO, foam
+from granularfoam import checks
+from granularfoam.results import read_wall_profile
+
+TUTORIAL = REPO / "tutorials" / "granularPimpleFoam" / "silo"
+
+
+def _run_tutorial(dest: Path, np_ranks: int) -> Path:
+    case = dest / f"silo-np{np_ranks}"
+    shutil.copytree(TUTORIAL, case)
+    foam(["./Allclean"], case, log="log.Allclean")
+    foam(["./Allrun", "-mesh", "coarse", "-np", str(np_ranks)], case,
+         log="log.Allrun", timeout=2400)
+    return case
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory) -> Path:
+    return _run_tutorial(tmp_path_factory.mktemp("silo"), 1)
+
+
+@pytest.fixture(scope="module")
+def parallel(tmp_path_factory) -> Path:
+    return _run_tutorial(tmp_path_factory.mktemp("silo"), 2)
+
+
+def test_reaches_steady_state(serial):
+    t = checks.steady_time(serial)
+    assert t is not None, "granularWallStress never declared the steady state"
+    assert 20 < t < 1000
+
+
+def test_force_balance(serial):
+    fb = checks.force_balance(serial)
+    # the walls carry most of the weight (Janssen), the outlet the rest
+    assert fb["walls"] > 0.5 * fb["weight"]
+    assert abs(fb["residual"]) < 0.01, fb
+    # granularWallStress's wall force equals OpenFOAM's forces
+    assert abs(fb["walls_difference"]) < 1e-3, fb
+
+
+def test_mass_balance(serial):
+    mb = checks.mass_balance(serial)
+    assert mb["outflow"] > 0
+    assert abs(mb["residual"]) < 1e-3, mb
+
+
+def test_bounds_inactive(serial):
+    """The regularisation bounds are not active where results are read."""
+    b = checks.bounds_report(serial)
+    for zone in ("bin", "hopper"):
+        assert b[zone]["cells"] > 0
+        assert b[zone]["at_thetaMin"] == 0.0, b
+        assert b[zone]["at_nuMax"] == 0.0, b
+
+
+def test_profile_shape(serial):
+    s = checks.profile_shape(serial)
+    assert s["bin_saturates"], s
+    assert s["peak_near_transition"], s
+    assert s["decays_to_outlet"], s
+
+
+def test_serial_equals_parallel(serial, parallel):
+    ts, tp = checks.steady_time(serial), checks.steady_time(parallel)
+    assert tp is not None
+    assert abs(ts - tp) < 1e-6, (ts, tp)
+    a = read_wall_profile(serial)
+    b = read_wall_profile(parallel)
+    assert np.allclose(a.z, b.z)
+    assert np.abs(a.sigma_n - b.sigma_n).max() / np.abs(a.sigma_n).max() < 1e-4
