@@ -8,7 +8,10 @@ Modules:
     fits      Janssen and Walker wall stresses, fit_janssen, fit_walker, fit_silo
     results   readers of the granularWallStress tables and history
     plotting  Fig. 5 style wall stress, wall friction and sweep figures
-    analysis  fit_case: a case's fit.json and figures (granularfoam-fit)
+    flowfield read_flow_field, plot_flow_field: the r-z flow field, Fig. 4 style
+    paraview  render_case: pvbatch images of a case (pvrender.py, via xvfb-run)
+    analysis  fit_case: a case's fit.json and figures (granularfoam-fit);
+              case_results: fit, figures and images (granularfoam-results)
 """
 
 __version__ = "0.1.0"

@@ -2,6 +2,8 @@
 
 ``granularfoam-fit CASE`` reads the latest granularWallStress tables, fits,
 and writes fit.json and the figures (Fig. 5 style) into the case.
+``granularfoam-results CASE --output-dir DIR`` is the whole results step: the
+fit and its figures, the Fig. 4 style flow field, and the ParaView images.
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ from typing import Any, Sequence
 import numpy as np
 from foamlib import FoamFile
 
-from .case import resolve_parameter
+from .case import foam_file, resolve_parameter
 from .fits import SiloFit, fit_silo
+from .flowfield import plot_flow_field, read_flow_field
 from .geometry import SiloGeometry
 from .plotting import plot_wall_friction, plot_wall_normal_stress
 from .results import DEFAULT_NAME, WallProfile, read_wall_profile
@@ -86,6 +89,82 @@ def fit_case(case: str | Path, name: str = DEFAULT_NAME, time: str | None = None
     plot_wall_normal_stress(fit, profile, out / "wallNormalStress.png", title=title)
     plot_wall_friction(profile, fit, out / "wallFriction.png", title=title)
     return fit, summary
+
+
+def case_results(case: str | Path, output_dir: str | Path, time: str | None = None,
+                 K: float | None = 1.0, render: bool = True,
+                 name: str = DEFAULT_NAME) -> dict[str, Any]:
+    """The results step: every output of a case at one time (default: latest tables).
+
+    Writes into output_dir: fit.json, wallNormalStress.png (Fig. 5 with the
+    Janssen/Walker fits), wallFriction.png (mu_w), flowField.png (Fig. 4 style:
+    velocity vectors, theta, nu in the r-z section), paraview/*.png
+    (pvbatch: U, theta, nu, p, wallNormalStress on the walls; skipped, with the
+    reason in results.json, if pvbatch or xvfb-run is missing or render is
+    False) and results.json listing them.  Makes sure the case has a .foam
+    file for ParaView.
+    """
+    from .paraview import RenderUnavailable, render_case
+
+    case, out = Path(case), Path(output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    _, summary = fit_case(case, name=name, time=time, K=K, output_dir=out)
+    t = summary["time"]
+    geometry = case_geometry(case)
+    field = read_flow_field(case, float(t))
+    plot_flow_field(field, geometry, out / "flowField.png",
+                    title=f"{case.resolve().name}, t = {t} s")
+    results: dict[str, Any] = {
+        "case": case.resolve().name, "time": t,
+        "foam_file": foam_file(case).name,
+        "files": {"fit": "fit.json", "wall_normal_stress": "wallNormalStress.png",
+                  "wall_friction": "wallFriction.png", "flow_field": "flowField.png"},
+    }
+    if render:
+        try:
+            images = render_case(case, out / "paraview", time=float(t))
+            results["paraview"] = {k: str(p.relative_to(out)) for k, p in images.items()}
+        except RenderUnavailable as e:
+            results["paraview"] = {"skipped": str(e)}
+    else:
+        results["paraview"] = {"skipped": "render=False"}
+    (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+    return results
+
+
+def results_main(argv: Sequence[str] | None = None) -> int:
+    """granularfoam-results: fit, figures and ParaView images of a case."""
+    p = argparse.ArgumentParser(
+        prog="granularfoam-results",
+        description="The results of a silo case at the latest wall-stress time: "
+                    "fit.json, wallNormalStress.png (Fig. 5, Janssen/Walker fits), "
+                    "wallFriction.png, flowField.png (Fig. 4 style) and paraview/*.png "
+                    "(pvbatch through xvfb-run), listed in results.json.")
+    p.add_argument("case", type=Path, help="case folder (meshed by granularfoam-mesh)")
+    p.add_argument("--output-dir", type=Path, default=None,
+                   help="where to write (default: CASE/results)")
+    p.add_argument("--time", default=None, help="time folder (default: the latest)")
+    p.add_argument("--name", default=DEFAULT_NAME,
+                   help="wall-stress function object name (default: %(default)s)")
+    k = p.add_mutually_exclusive_group()
+    k.add_argument("--K", type=float, default=1.0,
+                   help="Janssen stress ratio, held fixed (default: %(default)s)")
+    k.add_argument("--fit-K", action="store_true", help="fit K as well")
+    p.add_argument("--no-render", action="store_true", help="skip the ParaView images")
+    args = p.parse_args(argv)
+    out = args.output_dir or args.case / "results"
+    try:
+        r = case_results(args.case, out, args.time, None if args.fit_K else args.K,
+                         render=not args.no_render, name=args.name)
+    except (FileNotFoundError, ValueError, RuntimeError) as e:
+        print(f"granularfoam-results: {e}")
+        return 1
+    print(f"{args.case} t = {r['time']}: results in {out}: "
+          + ", ".join(r["files"].values())
+          + (", paraview/ (" + ", ".join(sorted(r["paraview"])) + ")"
+             if "skipped" not in r["paraview"]
+             else f"; ParaView images skipped: {r['paraview']['skipped']}"))
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
