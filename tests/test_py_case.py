@@ -58,7 +58,8 @@ def check_dictionaries(case, params, tmp_path):
 def test_tutorial_dictionaries_read_by_foamlib_and_openfoam_agree(tmp_path):
     assert template_dir() == TUTORIAL
     params = read_case_parameters(TUTORIAL)
-    assert set(params) == set(PARAMETERS)
+    assert set(params) <= set(PARAMETERS)
+    assert set(PARAMETERS) - set(params) <= {"startupEndTime", "startupDeltaT"}
     # Table 1 of the paper
     assert params["mu"] == 0.3 and params["dp"] == 0.003 and params["slipRatio"] == 1
     assert params["vout"] == pytest.approx(0.05) and params["thetaStar"] == 10
@@ -162,12 +163,15 @@ def test_granularfoam_setup_cli(tmp_path):
 
 
 def test_tutorial_allrun_still_runs(tmp_path):
-    """./Allrun of the tutorial (mesh + solver), cut to a few time steps."""
+    """./Allrun of the tutorial (mesh + solver), cut to a few time steps
+    (start-up stage to 0.2 s, if the tutorial has one, then to 0.3 s)."""
     case = tmp_path / "silo"
     shutil.copytree(TUTORIAL, case, ignore=shutil.ignore_patterns(
         "0", "log.*", "postProcessing", "polyMesh", "[1-9]*", "0.[0-9]*"))
+    write_case_parameters(case, {"startupEndTime": 0.2} if "startupEndTime" in
+                          read_case_parameters(case) else {})
     with FoamFile(case / "system" / "controlDict") as f:
-        f["endTime"] = 0.05
+        f["endTime"] = 0.3
     foam(["./Allrun"], case, log="log.Allrun.test")
     log = (case / "log.granularPimpleFoam").read_text()
     assert log.rstrip().endswith("End")

@@ -97,10 +97,14 @@ PARAMETERS: dict[str, CaseParameter] = {p.name: p for p in (
     _P("rampTime", "s", "the outlet velocity is ramped from 0 to vout over rampTime"),
     _P("theta0", "m2/s2", "initial granular temperature"),
     _P("solveTheta", "-", "false freezes theta at theta0 (a Newtonian silo)", kind=bool),
+    _P("startupEndTime", "s", "Allrun's start-up stage runs to this time"),
+    _P("startupDeltaT", "s", "time step of Allrun's start-up stage"),
 )}
 #: Written as they are into caseParameters (slipRatio and vout are derived).
 STORED = ("rho", "dp", "mu", "kPrime", "eta0", "thetaStar", "slipLength",
           "rampTime", "theta0", "solveTheta")
+#: Stored when the case's caseParameters has them (Allrun's two stages).
+OPTIONAL = ("startupEndTime", "startupDeltaT")
 
 
 def template_dir() -> Path:
@@ -139,6 +143,12 @@ def read_case_parameters(case: str | Path) -> dict[str, float | bool]:
             params[name] = PARAMETERS[name].check(raw[name])
         except ValueError as e:
             raise ValueError(f"{path}: {e}") from None
+    for name in OPTIONAL:
+        if name in raw:
+            try:
+                params[name] = PARAMETERS[name].check(raw[name])
+            except ValueError as e:
+                raise ValueError(f"{path}: {e}") from None
     u = raw["Uoutlet"]
     if not (isinstance(u, list) and len(u) == 3 and u[0] == 0 and u[1] == 0):
         raise ValueError(f"{path}: Uoutlet must be (0 0 -vout), got {u!r}")
@@ -168,6 +178,10 @@ def write_case_parameters(case: str | Path,
     """
     new = check_overrides(overrides)
     params = read_case_parameters(case)
+    absent = [k for k in new if k in OPTIONAL and k not in params]
+    if absent:
+        raise ValueError(f"parameter {absent[0]!r} is not used by "
+                         f"{Path(case) / PARAMETERS_FILE}")
     if "dp" in new and "slipLength" not in new and "slipRatio" not in new:
         new["slipRatio"] = params["slipRatio"]
     params.update(new)
@@ -175,7 +189,7 @@ def write_case_parameters(case: str | Path,
         params["slipLength"] = params["slipRatio"] * params["dp"]
     params["slipRatio"] = params["slipLength"] / params["dp"]
     with FoamFile(Path(case) / PARAMETERS_FILE) as f:
-        for name in STORED:
+        for name in (*STORED, *OPTIONAL):
             if name in new or (name == "slipLength" and "slipRatio" in new):
                 f[name] = params[name]
         if "vout" in new:
