@@ -29,6 +29,8 @@ from .geometry import SiloGeometry
 from .results import read_history, read_wall_profile
 
 G = 9.81
+#: Wall faces this close to the free surface [m] are left out of the shape
+TOP_CORNER = 0.03
 
 
 def _numbers(line: str) -> list[float]:
@@ -87,14 +89,15 @@ def mesh_volume(case: str | Path) -> float:
 def force_balance(case: str | Path) -> dict[str, float]:
     """Vertical force balance [N] of the latest write: walls + outlet + top = weight.
 
-    The forces function objects give the force of the material on each patch
-    group; at a steady state (momentum flux negligible) their sum is the
+    The forces function objects (rhoInf 1, so kinematic) give the force of the
+    material on each patch group; at a steady state (momentum flux negligible) their sum is the
     weight rho g V, pointing down.
     """
     case = Path(case)
     rho = _rho(case)
     weight = rho * G * mesh_volume(case)
-    fz = {name: last_row(_latest_dat(case, f"forces{name}", "force.dat"))[3]
+    # forces with rhoInf 1 (kinematic, m4/s2): times rho gives N
+    fz = {name: rho * last_row(_latest_dat(case, f"forces{name}", "force.dat"))[3]
           for name in ("Walls", "Outlet", "Top")}
     # granularWallStress's own integral of the walls (history: Fn + Ft per patch)
     hist = read_history(case)
@@ -159,14 +162,19 @@ def profile_shape(case: str | Path, time: str | None = None) -> dict[str, Any]:
     half than in the upper half, and stays below half the hydrostatic value;
     peak_near_transition: the largest sigma_n lies within 0.3 hopper heights
     of the transition; decays_to_outlet: sigma_n at the lowest wall face is
-    below 0.3 of the maximum.
+    below 0.3 of the maximum.  Faces within TOP_CORNER of the free surface
+    are not used (a singularity).
     """
     case = Path(case)
     g = geometry_of(case)
     prof = read_wall_profile(case, time)
     rho = _rho(case)
     zt, H = g.hopper_height, g.free_surface_height
-    z, s = prof.z, prof.sigma_n
+    # The wall faces within TOP_CORNER of the free surface are left out: the
+    # corner of the free surface and the wall is a stress singularity (one
+    # face of sigma_n several times its neighbours, mesh dependent)
+    keep = prof.z < H - TOP_CORNER
+    z, s = prof.z[keep], prof.sigma_n[keep]
     b = z > zt
 
     def at(zq: float) -> float:
