@@ -1,0 +1,172 @@
+"""Is the silo's steady state the model's, not the path's or the mesh's?
+
+Runs the silo tutorial to its steady state in variants and compares each
+variant's wall normal stress profile with the reference run:
+
+- ``path``: different start-ups (initial theta, outlet ramp, time step);
+- ``bounds``: thetaMin and nuMax halved and doubled;
+- ``mesh``: coarse, standard, fine (compared on the coarse faces' heights).
+
+Command line::
+
+    granularfoam-verify [--study path|bounds|mesh|all] [--workdir DIR] [-j N]
+
+Resumable: a variant whose folder already holds a finished run (the steady
+state declared in its log) is not run again; a half-finished one is redone.
+Each variant keeps its logs.  Results: DIR/verify.json and a table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+from foamlib import FoamFile
+
+from . import checks
+from .case import template_dir, write_case_parameters
+from .results import read_wall_profile
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One run: its name, mesh, caseParameters overrides, transportProperties
+    overrides ({keyword: value}, nested keys with '/'), controlDict deltaT."""
+
+    name: str
+    mesh: str = "coarse"
+    parameters: dict[str, Any] = field(default_factory=dict)
+    transport: dict[str, float] = field(default_factory=dict)
+
+
+REFERENCE = Variant("reference")
+
+STUDIES: dict[str, list[Variant]] = {
+    "path": [
+        Variant("theta0-2.0", parameters={"theta0": 2.0}),
+        Variant("ramp-40s", parameters={"rampTime": 40.0}),
+        Variant("startup-dt-0.05", parameters={"startupDeltaT": 0.05}),
+    ],
+    "bounds": [
+        Variant("thetaMin-x0.5", transport={"thetaMin": 0.05}),
+        Variant("thetaMin-x2", transport={"thetaMin": 0.2}),
+        Variant("nuMax-x0.5", transport={"granularTemperatureCoeffs/nuMax": 5e3}),
+        Variant("nuMax-x2", transport={"granularTemperatureCoeffs/nuMax": 2e4}),
+    ],
+    "mesh": [
+        Variant("mesh-standard", mesh="standard"),
+        Variant("mesh-fine", mesh="fine"),
+    ],
+}
+
+
+def _set_transport(case: Path, values: dict[str, float]) -> None:
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        for key, value in values.items():
+            *path, last = key.split("/")
+            d = tp
+            for k in path:
+                d = d[k]
+            old = d[last]
+            dims = getattr(old, "dimensions", None)
+            d[last] = type(old)(value, dims) if dims is not None else value
+
+
+def is_finished(case: Path) -> bool:
+    """A run whose log declares the steady state."""
+    log = case / "log.granularPimpleFoam"
+    return log.exists() and checks.steady_time(case) is not None
+
+
+def run_variant(v: Variant, workdir: Path, np_ranks: int = 1) -> Path:
+    """Set up and run one variant in workdir/<name>, unless it is finished."""
+    case = workdir / v.name
+    if is_finished(case):
+        print(f"  {v.name}: finished before, kept", flush=True)
+        return case
+    if case.exists():
+        shutil.rmtree(case)                      # half-finished: start again
+    shutil.copytree(template_dir(), case,
+                    ignore=shutil.ignore_patterns("log.*", "postProcessing",
+                                                  "processor*", "[1-9]*", "0"))
+    if v.parameters:
+        write_case_parameters(case, v.parameters)
+    if v.transport:
+        _set_transport(case, v.transport)
+    t0 = time.time()
+    print(f"  {v.name}: running ({v.mesh} mesh)", flush=True)
+    with open(case / "log.Allrun", "w") as log:
+        proc = subprocess.run(["./Allrun", "-mesh", v.mesh, "-np", str(np_ranks)],
+                              cwd=case, stdout=log, stderr=subprocess.STDOUT)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{v.name} failed (see {case}/log.*)")
+    print(f"  {v.name}: steady at t = {checks.steady_time(case)} s, "
+          f"{time.time() - t0:.0f} s wall", flush=True)
+    return case
+
+
+def profile_difference(case: Path, reference: Path) -> float:
+    """max |sigma_n - sigma_n,ref| / max sigma_n,ref, at the reference's face
+    heights (interpolated along the wall), top corner left out."""
+    ref = read_wall_profile(reference)
+    other = read_wall_profile(case)
+    H = checks.geometry_of(reference).free_surface_height
+    keep = ref.z < H - checks.TOP_CORNER
+    s = np.interp(ref.z[keep], other.z, other.sigma_n)
+    return float(np.abs(s - ref.sigma_n[keep]).max() / np.abs(ref.sigma_n[keep]).max())
+
+
+def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
+           np_ranks: int = 1) -> dict[str, Any]:
+    """Run the reference and the variants of ``studies``; compare profiles."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    variants = [v for s in studies for v in STUDIES[s]]
+    print(f"granularfoam-verify: reference + {len(variants)} variants in {workdir}",
+          flush=True)
+    ref = run_variant(REFERENCE, workdir, np_ranks)
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        cases = list(pool.map(lambda v: run_variant(v, workdir, np_ranks), variants))
+    result: dict[str, Any] = {"reference": {"steady_time": checks.steady_time(ref),
+                                            "bounds": checks.bounds_report(ref)}}
+    for v, case in zip(variants, cases):
+        result[v.name] = {
+            "mesh": v.mesh, "parameters": v.parameters, "transport": v.transport,
+            "steady_time": checks.steady_time(case),
+            "max_difference": profile_difference(case, ref),
+        }
+    (workdir / "verify.json").write_text(json.dumps(result, indent=2) + "\n")
+    print(f"\n{'variant':<20} {'mesh':<9} {'steady t [s]':>12} {'max diff':>10}")
+    for name, r in result.items():
+        if name == "reference":
+            continue
+        print(f"{name:<20} {r['mesh']:<9} {r['steady_time']:>12} "
+              f"{100 * r['max_difference']:>9.3f}%")
+    return result
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="granularfoam-verify", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--study", choices=[*STUDIES, "all"], default="all")
+    ap.add_argument("--workdir", type=Path, default=Path("results") / "verify")
+    ap.add_argument("-j", "--jobs", type=int, default=2,
+                    help="variants run at once (default %(default)s)")
+    ap.add_argument("-np", type=int, default=1, dest="np_ranks",
+                    help="MPI ranks per run (default %(default)s)")
+    args = ap.parse_args(argv)
+    studies = list(STUDIES) if args.study == "all" else [args.study]
+    verify(studies, args.workdir, args.jobs, args.np_ranks)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
