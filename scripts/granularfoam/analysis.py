@@ -21,7 +21,8 @@ from .fits import SiloFit, fit_silo
 from .flowfield import plot_flow_field, read_flow_field
 from .geometry import SiloGeometry
 from .plotting import plot_wall_friction, plot_wall_normal_stress
-from .results import DEFAULT_NAME, WallProfile, read_wall_profile
+from .checks import TOP_CORNER
+from .results import DEFAULT_NAME, TABLE_COLUMNS, WallProfile, read_wall_profile
 
 GEOMETRY_FILE = "geometry.json"
 
@@ -59,9 +60,17 @@ def case_gravity(case: str | Path) -> float | None:
 
 
 def fit_profile(profile: WallProfile, geometry: SiloGeometry, rho: float,
-                g: float = 9.81, K: float | None = 1.0) -> SiloFit:
-    """Fit Janssen to the binWall faces and Walker to the hopperWall faces of a profile."""
+                g: float = 9.81, K: float | None = 1.0,
+                top_corner: float = TOP_CORNER) -> SiloFit:
+    """Fit Janssen to the binWall faces and Walker to the hopperWall faces of a profile.
+
+    Bin faces within top_corner [m] of the free surface are left out: the
+    corner of the free surface and the wall is a stress singularity.
+    """
     b, h = profile.select("binWall"), profile.select("hopperWall")
+    keep = b.z < geometry.free_surface_height - top_corner
+    b = WallProfile(**{c: getattr(b, c)[keep] for c in (*TABLE_COLUMNS, "patch")},
+                    time=b.time)
     return fit_silo(b.z, b.sigma_n, h.z, h.sigma_n, geometry, rho, g, K=K)
 
 
@@ -82,10 +91,10 @@ def fit_case(case: str | Path, name: str = DEFAULT_NAME, time: str | None = None
     g = g if g is not None else (case_gravity(case) or 9.81)
     profile = read_wall_profile(case, time, name)
     fit = fit_profile(profile, geometry, rho, g, K)
-    summary = {"case": case.name, "time": profile.time, "function_object": name,
+    summary = {"case": case.resolve().name, "time": profile.time, "function_object": name,
                **fit.summary()}
     (out / "fit.json").write_text(json.dumps(summary, indent=2) + "\n")
-    title = f"{case.name}, t = {profile.time} s"
+    title = f"{case.resolve().name}, t = {profile.time} s"
     plot_wall_normal_stress(fit, profile, out / "wallNormalStress.png", title=title)
     plot_wall_friction(profile, fit, out / "wallFriction.png", title=title)
     return fit, summary
