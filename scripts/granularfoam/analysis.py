@@ -93,6 +93,12 @@ def fit_case(case: str | Path, name: str = DEFAULT_NAME, time: str | None = None
     fit = fit_profile(profile, geometry, rho, g, K)
     summary = {"case": case.resolve().name, "time": profile.time, "function_object": name,
                **fit.summary()}
+    if K is not None:
+        # The same fits with the bin's stress ratio K free, for comparison
+        free = fit_profile(profile, geometry, rho, g, None).summary()
+        summary["K_free"] = {k: free[k] for k in (
+            "phi", "phi_err", "phi_w_bin", "phi_w_bin_err", "phi_w_hopper",
+            "phi_w_hopper_err", "K", "K_err", "rms_bin", "rms_hopper")}
     (out / "fit.json").write_text(json.dumps(summary, indent=2) + "\n")
     title = f"{case.resolve().name}, t = {profile.time} s"
     plot_wall_normal_stress(fit, profile, out / "wallNormalStress.png", title=title)
