@@ -87,3 +87,10 @@ def test_serial_equals_parallel(serial, parallel):
     b = read_wall_profile(parallel)
     assert np.allclose(a.z, b.z)
     assert np.abs(a.sigma_n - b.sigma_n).max() / np.abs(a.sigma_n).max() < 1e-4
+
+
+def test_bin_stress_ratio(serial):
+    """sigma_rr/sigma_zz in the bin's bulk is about 1 (the paper's K = 1)."""
+    k = checks.stress_ratio(serial)
+    assert k["cells"] > 50
+    assert abs(k["K_mean"] - 1) < 0.05, k

@@ -7,7 +7,8 @@
 - mass balance: the volume flux out of the outlet against the flux in at the top;
 - bounds: the fraction of bin and hopper cells at thetaMin and at nuMax;
 - shape: Janssen-like saturation in the bin, the maximum near the transition,
-  decay toward the outlet.
+  decay toward the outlet;
+- the bin's stress ratio sigma_rr/sigma_zz in the bulk (the paper: 1).
 
 Command line: ``granularfoam-check CASE [--json FILE]``.
 """
@@ -194,6 +195,36 @@ def profile_shape(case: str | Path, time: str | None = None) -> dict[str, Any]:
     }
 
 
+def stress_ratio(case: str | Path, time: str | None = None,
+                 wall_gap: float = 0.05, end_gap: float = 0.3) -> dict[str, float]:
+    """The bin's stress ratio K = sigma_rr/sigma_zz in the bulk.
+
+    sigma_ii = p - 2 nu dU_i/dx_i (compressive positive, kinematic), over the
+    bin cells more than wall_gap [m] from the wall and more than end_gap [m]
+    from the free surface and the transition.  The paper: K = 1, since the
+    viscous stress has no normal stress difference in developed flow.
+    """
+    case = Path(case)
+    c = FoamCase(case)
+    time = time or str(c[-1].name)
+    if not (case / time / "grad(U)").exists():
+        subprocess.run(["postProcess", "-case", str(case), "-func", "grad(U)",
+                        "-time", time], capture_output=True, check=True)
+    grad = np.asarray(c[time]["grad(U)"].internal_field, dtype=float)
+    p = np.asarray(c[time]["p"].internal_field, dtype=float)
+    nu = np.asarray(c[time]["nu"].internal_field, dtype=float)
+    C = _cell_centres(case, time)
+    g = geometry_of(case)
+    r, z = np.hypot(C[:, 0], C[:, 1]), C[:, 2]
+    m = ((r < g.bin_radius - wall_gap) & (z > g.hopper_height + end_gap)
+         & (z < g.free_surface_height - end_gap))
+    s_rr = p[m] - 2 * nu[m] * grad[m, 0]          # d Ux/dx (radial on the wedge)
+    s_zz = p[m] - 2 * nu[m] * grad[m, 8]          # d Uz/dz
+    K = s_rr / s_zz
+    return {"cells": int(m.sum()), "K_mean": float(K.mean()),
+            "K_min": float(K.min()), "K_max": float(K.max())}
+
+
 def check_silo(case: str | Path) -> dict[str, Any]:
     """All the checks of a finished silo run."""
     case = Path(case)
@@ -203,6 +234,7 @@ def check_silo(case: str | Path) -> dict[str, Any]:
         "mass_balance": mass_balance(case),
         "bounds": bounds_report(case),
         "shape": profile_shape(case),
+        "stress_ratio": stress_ratio(case),
     }
 
 
