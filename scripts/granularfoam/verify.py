@@ -33,7 +33,8 @@ import numpy as np
 from foamlib import FoamFile
 
 from . import checks
-from .case import template_dir, write_case_parameters
+from .case import template_dir, write_case_parameters, write_top_inflow
+from .geometry import SiloGeometry
 from .results import read_wall_profile
 
 
@@ -99,7 +100,9 @@ def run_variant(v: Variant, workdir: Path, np_ranks: int = 1) -> Path:
                     ignore=shutil.ignore_patterns("log.*", "postProcessing",
                                                   "processor*", "[1-9]*", "0"))
     if v.parameters:
-        write_case_parameters(case, v.parameters)
+        params = write_case_parameters(case, v.parameters)
+        # the top's plug inflow carries the outlet's flux (default geometry)
+        write_top_inflow(case, SiloGeometry(), float(params["vout"]))
     if v.transport:
         _set_transport(case, v.transport)
     t0 = time.time()
