@@ -21,8 +21,8 @@ from .fits import SiloFit, fit_silo
 from .flowfield import plot_flow_field, read_flow_field
 from .geometry import SiloGeometry
 from .plotting import plot_wall_friction, plot_wall_normal_stress
-from .checks import TOP_CORNER
-from .results import DEFAULT_NAME, TABLE_COLUMNS, WallProfile, read_wall_profile
+from .results import (DEFAULT_NAME, TABLE_COLUMNS, TOP_CORNER, WallProfile,
+                      read_wall_profile)
 
 GEOMETRY_FILE = "geometry.json"
 

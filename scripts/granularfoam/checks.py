@@ -26,12 +26,8 @@ from typing import Any, Sequence
 import numpy as np
 from foamlib import FoamCase, FoamFile
 
-from .geometry import SiloGeometry
-from .results import read_history, read_wall_profile
-
-G = 9.81
-#: Wall faces this close to the free surface [m] are left out of the shape
-TOP_CORNER = 0.03
+from .analysis import case_density, case_geometry, case_gravity
+from .results import TOP_CORNER, read_history, read_wall_profile
 
 
 def _numbers(line: str) -> list[float]:
@@ -55,11 +51,6 @@ def _latest_dat(case: Path, name: str, file: str) -> Path:
     return files[-1]
 
 
-def geometry_of(case: str | Path) -> SiloGeometry:
-    """The silo geometry a case was meshed with (geometry.json)."""
-    return SiloGeometry.from_json(Path(case) / "geometry.json")
-
-
 def steady_time(case: str | Path, log: str = "log.granularPimpleFoam") -> float | None:
     """The time at which granularWallStress declared the steady state, or None."""
     text = (Path(case) / log).read_text(errors="replace")
@@ -67,9 +58,12 @@ def steady_time(case: str | Path, log: str = "log.granularPimpleFoam") -> float 
     return float(m.group(1)) if m else None
 
 
-def _rho(case: Path) -> float:
-    with FoamFile(case / "caseParameters") as f:
-        return float(f["rho"])
+def _rho_g(case: Path) -> tuple[float, float]:
+    """rho [kg/m3] and |g| [m/s2] of a case (transportProperties, constant/g)."""
+    rho, g = case_density(case), case_gravity(case)
+    if rho is None or g is None:
+        raise ValueError(f"{case}: no rho in transportProperties or no constant/g")
+    return rho, g
 
 
 def mesh_volume(case: str | Path) -> float:
@@ -95,8 +89,8 @@ def force_balance(case: str | Path) -> dict[str, float]:
     weight rho g V, pointing down.
     """
     case = Path(case)
-    rho = _rho(case)
-    weight = rho * G * mesh_volume(case)
+    rho, g = _rho_g(case)
+    weight = rho * g * mesh_volume(case)
     # forces with rhoInf 1 (kinematic, m4/s2): times rho gives N
     fz = {name: rho * last_row(_latest_dat(case, f"forces{name}", "force.dat"))[3]
           for name in ("Walls", "Outlet", "Top")}
@@ -143,7 +137,7 @@ def bounds_report(case: str | Path, time: str | None = None) -> dict[str, Any]:
     theta = np.asarray(c[time]["theta"].internal_field, dtype=float)
     nu = np.asarray(c[time]["nu"].internal_field, dtype=float)
     z = _cell_centres(case, time)[:, 2]
-    zt = geometry_of(case).hopper_height
+    zt = case_geometry(case).hopper_height
     out: dict[str, Any] = {"time": time, "thetaMin": theta_min, "nuMax": nu_max}
     for zone, m in (("bin", z > zt), ("hopper", z <= zt)):
         out[zone] = {
@@ -167,13 +161,11 @@ def profile_shape(case: str | Path, time: str | None = None) -> dict[str, Any]:
     are not used (a singularity).
     """
     case = Path(case)
-    g = geometry_of(case)
+    geo = case_geometry(case)
     prof = read_wall_profile(case, time)
-    rho = _rho(case)
-    zt, H = g.hopper_height, g.free_surface_height
-    # The wall faces within TOP_CORNER of the free surface are left out: the
-    # corner of the free surface and the wall is a stress singularity (one
-    # face of sigma_n several times its neighbours, mesh dependent)
+    rho, g = _rho_g(case)
+    zt, H = geo.hopper_height, geo.free_surface_height
+    # The top corner is left out (results.TOP_CORNER)
     keep = prof.z < H - TOP_CORNER
     z, s = prof.z[keep], prof.sigma_n[keep]
     b = z > zt
@@ -182,7 +174,7 @@ def profile_shape(case: str | Path, time: str | None = None) -> dict[str, Any]:
         return float(np.interp(zq, z[b], s[b]))
 
     top, mid, bottom = at(H - 0.05), at(0.5 * (zt + H)), at(zt + 0.05)
-    hydro = rho * G * (H - zt - 0.05)
+    hydro = rho * g * (H - zt - 0.05)
     i = int(np.argmax(s))
     return {
         "sigma_bin": [top, mid, bottom],
@@ -214,10 +206,10 @@ def stress_ratio(case: str | Path, time: str | None = None,
     p = np.asarray(c[time]["p"].internal_field, dtype=float)
     nu = np.asarray(c[time]["nu"].internal_field, dtype=float)
     C = _cell_centres(case, time)
-    g = geometry_of(case)
+    geo = case_geometry(case)
     r, z = np.hypot(C[:, 0], C[:, 1]), C[:, 2]
-    m = ((r < g.bin_radius - wall_gap) & (z > g.hopper_height + end_gap)
-         & (z < g.free_surface_height - end_gap))
+    m = ((r < geo.bin_radius - wall_gap) & (z > geo.hopper_height + end_gap)
+         & (z < geo.free_surface_height - end_gap))
     s_rr = p[m] - 2 * nu[m] * grad[m, 0]          # d Ux/dx (radial on the wedge)
     s_zz = p[m] - 2 * nu[m] * grad[m, 8]          # d Uz/dz
     K = s_rr / s_zz

@@ -21,6 +21,10 @@ DEFAULT_NAME = "wallStress"
 WALL_PATCHES = ("hopperWall", "binWall")
 TABLE_COLUMNS = ("x", "y", "z", "sigma_n", "tau_w", "mu_w", "area")
 HISTORY_FILE = "history.dat"
+#: Wall faces this close to the free surface [m] are left out of fits and
+#: shape checks: the corner of the free surface and the wall is a stress
+#: singularity (one face of sigma_n several times its neighbours, mesh dependent)
+TOP_CORNER = 0.03
 
 
 def _column_names(path: Path) -> list[str]:

@@ -35,7 +35,8 @@ from foamlib import FoamFile
 from . import checks
 from .case import template_dir, write_case_parameters, write_top_inflow
 from .geometry import SiloGeometry
-from .results import read_wall_profile
+from .analysis import case_geometry
+from .results import TOP_CORNER, read_wall_profile
 
 
 @dataclass(frozen=True)
@@ -122,8 +123,8 @@ def profile_difference(case: Path, reference: Path) -> float:
     heights (interpolated along the wall), top corner left out."""
     ref = read_wall_profile(reference)
     other = read_wall_profile(case)
-    H = checks.geometry_of(reference).free_surface_height
-    keep = ref.z < H - checks.TOP_CORNER
+    H = case_geometry(reference).free_surface_height
+    keep = ref.z < H - TOP_CORNER
     s = np.interp(ref.z[keep], other.z, other.sigma_n)
     return float(np.abs(s - ref.sigma_n[keep]).max() / np.abs(ref.sigma_n[keep]).max())
 
