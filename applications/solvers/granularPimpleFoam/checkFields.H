@@ -19,32 +19,19 @@
         const word& fieldName
     ) -> string
     {
+        const granular::badValue bad = granular::firstBadValue
+        (
+            f,
+            [](scalar v) { return std::isfinite(v); }
+        );
+        if (!bad.found)
+        {
+            return string::null;
+        }
         OStringStream os;
-        forAll(f, celli)
-        {
-            if (!std::isfinite(f[celli]))
-            {
-                os  << "Field " << fieldName << " is not finite ("
-                    << f[celli] << ") in cell " << celli << " at "
-                    << mesh.C()[celli];
-                return os.str();
-            }
-        }
-        forAll(f.boundaryField(), patchi)
-        {
-            const fvPatchScalarField& pf = f.boundaryField()[patchi];
-            forAll(pf, facei)
-            {
-                if (!std::isfinite(pf[facei]))
-                {
-                    os  << "Field " << fieldName << " is not finite ("
-                        << pf[facei] << ") on face " << facei << " of patch "
-                        << pf.patch().name() << " at " << pf.patch().Cf()[facei];
-                    return os.str();
-                }
-            }
-        }
-        return string::null;
+        os  << "Field " << fieldName << " is not finite (" << bad.value << ") ";
+        granular::writeWhere(os, f, bad);
+        return os.str();
     };
 
     string nonFinite;

@@ -81,6 +81,7 @@ Usage
 #include "fvOptions.H"
 #include "uniformDimensionedFields.H"
 #include "granularParameters.H"
+#include "granularFieldChecks.H"
 #include "IOmanip.H"
 #include "wedgePolyPatch.H"
 #include "wedgeFvPatch.H"

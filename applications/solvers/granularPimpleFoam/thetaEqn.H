@@ -53,7 +53,8 @@
     {
         FatalErrorInFunction
             << "theta = " << thetaPeak << " exceeds thetaMax = "
-            << thetaMax.value() << " at time " << runTime.timeName() << nl << "    (runaway shear heating; see docs/numerics.md)."
+            << thetaMax.value() << " at time " << runTime.timeName() << nl
+            << "    (runaway shear heating; see docs/numerics.md)."
             << " The last complete write is kept." << exit(FatalError);
     }
     theta.correctBoundaryConditions();

@@ -4,6 +4,7 @@
 
 #include "granularTemperature.H"
 #include "granularParameters.H"
+#include "granularFieldChecks.H"
 #include "addToRunTimeSelectionTable.H"
 #include "surfaceFields.H"
 
@@ -82,41 +83,17 @@ Foam::viscosityModels::granularTemperature::theta() const
 
     // theta > 0 everywhere: cells and boundary faces.  Report the first bad
     // value with its place (a NaN fails the test too).
-    label bad = -1;
-    forAll(theta, celli)
-    {
-        if (!(theta[celli] > 0))
-        {
-            bad = celli;
-            break;
-        }
-    }
-    if (bad >= 0)
+    const granular::badValue bad =
+        granular::firstBadValue(theta, [](scalar v) { return v > 0; });
+    if (bad.found)
     {
         FatalErrorInFunction
             << "Field " << thetaName_ << " must be > 0 everywhere, but is "
-            << theta[bad] << " in cell " << bad << " at "
-            << mesh.C()[bad] << " (time " << mesh.time().timeName() << ")";
+            << bad.value << ' ';
+        granular::writeWhere(FatalError, theta, bad);
+        FatalError<< " (time " << mesh.time().timeName() << ")";
         initialFileNote(theta);
         FatalError<< exit(FatalError);
-    }
-    forAll(theta.boundaryField(), patchi)
-    {
-        const fvPatchScalarField& pf = theta.boundaryField()[patchi];
-        forAll(pf, facei)
-        {
-            if (!(pf[facei] > 0))
-            {
-                FatalErrorInFunction
-                    << "Field " << thetaName_ << " must be > 0 everywhere,"
-                    << " but is " << pf[facei] << " on face " << facei
-                    << " of patch " << pf.patch().name() << " at "
-                    << pf.patch().Cf()[facei]
-                    << " (time " << mesh.time().timeName() << ")";
-                initialFileNote(theta);
-                FatalError<< exit(FatalError);
-            }
-        }
     }
 
     return theta;
