@@ -51,6 +51,20 @@
     const scalar thetaPeak = gMax(theta.primitiveField());
     if (thetaPeak > thetaMax.value())
     {
+        // Each rank holding a cell above thetaMax says where; then all stop
+        const granular::badValue hot = granular::firstBadValue
+        (
+            theta,
+            [&](scalar v) { return v <= thetaMax.value(); }
+        );
+        if (hot.found && hot.cell >= 0)
+        {
+            Pout<< "theta = " << hot.value << " > thetaMax ";
+            granular::writeWhere(Pout, theta, hot);
+            Pout<< " (p = " << p[hot.cell] << ", |gd| = "
+                << gammaDot[hot.cell] << ", nu = " << nu[hot.cell] << ")"
+                << endl;
+        }
         FatalErrorInFunction
             << "theta = " << thetaPeak << " exceeds thetaMax = "
             << thetaMax.value() << " at time " << runTime.timeName() << nl
