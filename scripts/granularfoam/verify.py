@@ -11,43 +11,25 @@ Command line::
 
     granularfoam-verify [--study path|bounds|mesh|all] [--workdir DIR] [-j N]
 
-Resumable: a variant whose folder already holds a finished run (the steady
-state declared in its log) is not run again; a half-finished one is redone.
-Each variant keeps its logs.  Results: DIR/verify.json and a table.
+Resumable (granularfoam.sweep): a variant whose folder holds a finished run
+is not run again; a half-finished one continues from its last complete
+write.  Each variant keeps its logs.  Results: DIR/verify.json and a table.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import shutil
-import subprocess
 import sys
-import time
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-from foamlib import FoamFile
 
 from . import checks
-from .case import template_dir, write_case_parameters, write_top_inflow
-from .geometry import SiloGeometry
 from .analysis import case_geometry
 from .results import TOP_CORNER, read_wall_profile
-
-
-@dataclass(frozen=True)
-class Variant:
-    """One run: its name, mesh, caseParameters overrides, transportProperties
-    overrides ({keyword: value}, nested keys with '/'), controlDict deltaT."""
-
-    name: str
-    mesh: str = "coarse"
-    parameters: dict[str, Any] = field(default_factory=dict)
-    transport: dict[str, float] = field(default_factory=dict)
+from .sweep import Variant, is_finished, run_variant, run_variants  # noqa: F401 (re-exported)
 
 
 REFERENCE = Variant("reference")
@@ -71,53 +53,6 @@ STUDIES: dict[str, list[Variant]] = {
 }
 
 
-def _set_transport(case: Path, values: dict[str, float]) -> None:
-    with FoamFile(case / "constant" / "transportProperties") as tp:
-        for key, value in values.items():
-            *path, last = key.split("/")
-            d = tp
-            for k in path:
-                d = d[k]
-            old = d[last]
-            dims = getattr(old, "dimensions", None)
-            d[last] = type(old)(value, dims) if dims is not None else value
-
-
-def is_finished(case: Path) -> bool:
-    """A run whose log declares the steady state."""
-    log = case / "log.granularPimpleFoam"
-    return log.exists() and checks.steady_time(case) is not None
-
-
-def run_variant(v: Variant, workdir: Path, np_ranks: int = 1) -> Path:
-    """Set up and run one variant in workdir/<name>, unless it is finished."""
-    case = workdir / v.name
-    if is_finished(case):
-        print(f"  {v.name}: finished before, kept", flush=True)
-        return case
-    if case.exists():
-        shutil.rmtree(case)                      # half-finished: start again
-    shutil.copytree(template_dir(), case,
-                    ignore=shutil.ignore_patterns("log.*", "postProcessing",
-                                                  "processor*", "[1-9]*", "0"))
-    if v.parameters:
-        params = write_case_parameters(case, v.parameters)
-        # the top's plug inflow carries the outlet's flux (default geometry)
-        write_top_inflow(case, SiloGeometry(), float(params["vout"]))
-    if v.transport:
-        _set_transport(case, v.transport)
-    t0 = time.time()
-    print(f"  {v.name}: running ({v.mesh} mesh)", flush=True)
-    with open(case / "log.Allrun", "w") as log:
-        proc = subprocess.run(["./Allrun", "-mesh", v.mesh, "-np", str(np_ranks)],
-                              cwd=case, stdout=log, stderr=subprocess.STDOUT)
-    if proc.returncode != 0:
-        raise RuntimeError(f"{v.name} failed (see {case}/log.*)")
-    print(f"  {v.name}: steady at t = {checks.steady_time(case)} s, "
-          f"{time.time() - t0:.0f} s wall", flush=True)
-    return case
-
-
 def profile_difference(case: Path, reference: Path) -> float:
     """max |sigma_n - sigma_n,ref| / max sigma_n,ref, at the reference's face
     heights (interpolated along the wall), top corner left out."""
@@ -136,9 +71,12 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
     variants = [v for s in studies for v in STUDIES[s]]
     print(f"granularfoam-verify: reference + {len(variants)} variants in {workdir}",
           flush=True)
-    ref = run_variant(REFERENCE, workdir, np_ranks)
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        cases = list(pool.map(lambda v: run_variant(v, workdir, np_ranks), variants))
+    runs = run_variants([REFERENCE, *variants], workdir, jobs, np_ranks)
+    failed = {k: e for k, e in runs.items() if isinstance(e, BaseException)}
+    if failed:
+        raise RuntimeError("; ".join(str(e) for e in failed.values()))
+    ref = runs[REFERENCE.name]
+    cases = [runs[v.name] for v in variants]
     result: dict[str, Any] = {"reference": {"steady_time": checks.steady_time(ref),
                                             "bounds": checks.bounds_report(ref)}}
     for v, case in zip(variants, cases):

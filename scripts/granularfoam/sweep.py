@@ -1,0 +1,465 @@
+"""Run variants of the silo tutorial: set up, run its Allrun, resume, show progress.
+
+Shared by granularfoam-verify and granularfoam-study.  A :class:`Variant` is
+the tutorial with caseParameters, transportProperties and controlDict
+overrides; :func:`run_variant` runs it in ``workdir/<name>`` with the
+tutorial's own ``./Allrun -mesh M -np N`` (mesh, start-up stage, steady
+stage, each restarting from the latest write); :func:`run_variants` runs
+several at once with a progress line.
+
+State of a case folder, and what a (re)run does with it:
+
+- finished: ``log.granularPimpleFoam`` exists (Allrun copies the last stage's
+  log to it as its last step, after both stages succeeded): kept as it is;
+- half-finished (killed or failed after the mesh): resumed from its last
+  complete write.  The controlDict of an interrupted start-up stage is put
+  back (``system/controlDict.main``), incomplete time folders are set aside
+  (:func:`granularfoam.runs.last_complete_time`) and the interrupted stage's
+  log is renamed ``log.granularPimpleFoam.<stage>.<k>`` (kept), so that
+  Allrun runs that stage again from ``latestTime``;
+- stopped before the solver started (while meshing): set up again.
+
+A case folder records its variant in ``variant.json``; a folder set up for
+other settings is an error, not reused.  While a case runs, its
+``sweep.lock`` is locked (flock) by the runner and by Allrun and its
+children, which inherit it: a second runner waits for the first (also for a
+solver left running by a runner that was killed with SIGKILL) instead of
+running two solvers in one case.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence, TextIO
+
+from foamlib import FoamFile
+
+from . import checks
+from .case import (_copy_template, read_case_parameters, template_dir,
+                   write_case_parameters, write_control, write_top_inflow)
+from .geometry import SiloGeometry
+from .run import LogMonitor, Progress, _duration
+from .runs import last_complete_time
+
+SOLVER = "granularPimpleFoam"
+#: Allrun's stages, in order, by the suffix of their solver log
+STAGES = ("startup", "steady")
+FINAL_LOG = f"log.{SOLVER}"
+SPEC_FILE = "variant.json"
+LOCK_FILE = "sweep.lock"
+_STEADY_CHECK = re.compile(r"steady check: sigma_n changed by (\S+) of its maximum")
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One run of the silo tutorial.
+
+    name: its folder; mesh: preset (coarse, standard, fine); parameters:
+    caseParameters overrides ({name: value}, names of
+    :data:`granularfoam.case.PARAMETERS`); transport: transportProperties
+    overrides ({keyword: value}, nested keys with '/'); control: controlDict
+    entries (endTime, writeInterval, ...).
+    """
+
+    name: str
+    mesh: str = "coarse"
+    parameters: dict[str, Any] = field(default_factory=dict)
+    transport: dict[str, float] = field(default_factory=dict)
+    control: dict[str, Any] = field(default_factory=dict)
+
+    def spec(self) -> dict[str, Any]:
+        """What the case folder records (variant.json)."""
+        return json.loads(json.dumps(asdict(self)))
+
+
+def write_atomic(path: str | Path, text: str | bytes) -> Path:
+    """Write a file through a temporary file in the same folder and a rename.
+
+    A reader (or a run killed half-way) sees the old file or the new one,
+    never a part of it.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}.{threading.get_ident()}")
+    data = text.encode() if isinstance(text, str) else text
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def set_transport(case: str | Path, values: Mapping[str, float]) -> None:
+    """Set transportProperties entries ({keyword: value}, nested keys with '/'),
+    keeping an entry's dimensions."""
+    with FoamFile(Path(case) / "constant" / "transportProperties") as tp:
+        for key, value in values.items():
+            *path, last = key.split("/")
+            d = tp
+            for k in path:
+                d = d[k]
+            old = d[last]
+            dims = getattr(old, "dimensions", None)
+            d[last] = type(old)(value, dims) if dims is not None else value
+
+
+def prepare_case(v: Variant, case: Path) -> Path:
+    """A fresh case folder: the tutorial (without its generated files), the
+    overrides written (the top's plug inflow follows vout), variant.json."""
+    if case.exists():
+        shutil.rmtree(case)
+    _copy_template(template_dir(), case)
+    params = (write_case_parameters(case, v.parameters) if v.parameters
+              else read_case_parameters(case))
+    # the top's plug inflow carries the outlet's flux (default geometry)
+    write_top_inflow(case, SiloGeometry(), float(params["vout"]))
+    if v.transport:
+        set_transport(case, v.transport)
+    if v.control:
+        write_control(case, v.control)
+    write_atomic(case / SPEC_FILE, json.dumps(v.spec(), indent=2) + "\n")
+    return case
+
+
+def is_finished(case: str | Path) -> bool:
+    """Allrun ran to its end: both stages succeeded (log.granularPimpleFoam)."""
+    return (Path(case) / FINAL_LOG).is_file()
+
+
+def _log_ended(log: Path) -> bool:
+    """The solver log ends with OpenFOAM's 'End' (the solver finished)."""
+    if not log.is_file():
+        return False
+    with open(log, "rb") as f:
+        f.seek(0, 2)
+        f.seek(max(0, f.tell() - 4096))
+        lines = f.read().decode(errors="replace").split("\n")
+    return any(line.strip() == "End" for line in lines[-12:])
+
+
+def case_state(case: str | Path) -> str:
+    """'new' (no folder), 'finished', 'partial' (the solver has started) or
+    'unstarted' (set up, maybe meshed, but no solver log)."""
+    case = Path(case)
+    if not case.is_dir():
+        return "new"
+    if is_finished(case):
+        return "finished"
+    if any((case / f"{FINAL_LOG}.{s}").is_file() for s in STAGES):
+        return "partial"
+    return "unstarted"
+
+
+def _keep_log(log: Path) -> Path:
+    k = 1
+    while (target := log.with_name(f"{log.name}.{k}")).exists():
+        k += 1
+    log.rename(target)
+    return target
+
+
+def resume_case(case: str | Path) -> str:
+    """Make a half-finished case ready for Allrun to continue it; say what was done.
+
+    Puts back the controlDict of an interrupted start-up stage, sets the
+    incomplete time folders aside (the restart is from the last complete
+    write) and renames the log of the interrupted stage, so that Allrun runs
+    that stage again (its other stages' logs make it skip them).
+    """
+    case = Path(case)
+    done = []
+    main = case / "system" / "controlDict.main"
+    if main.is_file():                    # killed in the start-up stage
+        os.replace(main, case / "system" / "controlDict")
+        done.append("controlDict restored")
+    last = last_complete_time(case, set_aside=True)
+    done.append(f"restart from t = {last}")
+    for stage in STAGES:
+        log = case / f"{FINAL_LOG}.{stage}"
+        if log.is_file() and not _log_ended(log):
+            done.append(f"{log.name} kept as {_keep_log(log).name}")
+            break
+    return "; ".join(done)
+
+
+@dataclass(frozen=True)
+class CaseProgress:
+    """Where a running case is: its stage ('mesh', 'startup', 'steady',
+    'finished'), the simulated time [s] and the end of the stage [s], the
+    last steady check (the relative change of sigma_n), wall time [s]."""
+
+    name: str
+    stage: str
+    time: float | None = None
+    end_time: float | None = None
+    steady_change: float | None = None
+    wall_time: float = 0.0
+
+    def line(self) -> str:
+        if self.stage in ("mesh", "finished"):
+            return f"{self.name} ({self.stage})"
+        t = "-" if self.time is None else f"{self.time:.5g}"
+        text = f"{self.name} ({self.stage}, t = {t}"
+        if self.stage == "startup" and self.end_time:
+            text += f"/{self.end_time:g} s"
+        else:
+            text += " s"
+        if self.steady_change is not None:
+            text += f", change {100 * self.steady_change:.3g}%"
+        return text + ")"
+
+
+class _StageMonitor(LogMonitor):
+    """LogMonitor that also keeps the last steady check of granularWallStress."""
+
+    steady_change: float | None = None
+
+    def feed(self, text: str) -> Progress:
+        for m in _STEADY_CHECK.finditer(self._partial + text):
+            self.steady_change = float(m.group(1))
+        return super().feed(text)
+
+
+class _CaseWatcher:
+    """Follows a running Allrun through its stage logs."""
+
+    def __init__(self, name: str, case: Path) -> None:
+        self.name, self.case = name, case
+        self.monitors: dict[str, _StageMonitor] = {}
+        self.t0 = time.monotonic()
+
+    def _end_time(self, stage: str) -> float | None:
+        try:
+            if stage == "startup":
+                return float(FoamFile(self.case / "caseParameters")["startupEndTime"])
+            return float(FoamFile(self.case / "system" / "controlDict")["endTime"])
+        except (KeyError, OSError, ValueError, TypeError):
+            return None
+
+    def update(self) -> CaseProgress:
+        wall = time.monotonic() - self.t0
+        stage = next((s for s in reversed(STAGES)
+                      if (self.case / f"{FINAL_LOG}.{s}").is_file()), None)
+        if stage is None:
+            return CaseProgress(self.name, "mesh", wall_time=wall)
+        mon = self.monitors.get(stage)
+        log = self.case / f"{FINAL_LOG}.{stage}"
+        if mon is None or (mon._pos and log.stat().st_size < mon._pos):
+            mon = _StageMonitor(log, Progress(start_time=0.0,
+                                              end_time=self._end_time(stage) or 0.0))
+            self.monitors[stage] = mon
+        p = mon.update(wall)
+        return CaseProgress(self.name, stage, p.time, p.end_time or None,
+                            mon.steady_change, wall)
+
+
+class CaseLock:
+    """An exclusive flock on ``case/sweep.lock``, handed down to Allrun."""
+
+    def __init__(self, case: Path) -> None:
+        case.mkdir(parents=True, exist_ok=True)
+        self.path = case / LOCK_FILE
+        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+
+    def acquire(self, name: str, say: Callable[[str], None]) -> None:
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(self.fd, 200, 0).decode(errors="replace").strip()
+            say(f"{name}: still being run by another process ({holder or 'unknown'});"
+                " waiting for it to end")
+            fcntl.flock(self.fd, fcntl.LOCK_EX)
+
+    def note(self, text: str) -> None:
+        os.ftruncate(self.fd, 0)
+        os.pwrite(self.fd, text.encode(), 0)
+
+    def release(self) -> None:
+        os.close(self.fd)
+
+
+def _check_spec(v: Variant, case: Path) -> None:
+    spec = case / SPEC_FILE
+    if spec.is_file():
+        old = json.loads(spec.read_text())
+        if old != v.spec():
+            raise ValueError(
+                f"{case} was set up for other settings ({json.dumps(old)}), not "
+                f"{json.dumps(v.spec())}: use another work folder or remove it")
+
+
+def run_variant(v: Variant, workdir: str | Path, np_ranks: int = 1,
+                progress: Callable[[CaseProgress], None] | None = None,
+                say: Callable[[str], None] | None = None,
+                poll: float = 2.0) -> Path:
+    """Set up and run one variant in workdir/<name>: skip it if finished,
+    resume it if half-finished.  progress gets a :class:`CaseProgress` every
+    ``poll`` s; say gets one-line messages (default: print).  Raises
+    RuntimeError if Allrun fails (the case keeps its logs)."""
+    say = say or (lambda text: print(text, flush=True))
+    case = Path(workdir) / v.name
+    case.mkdir(parents=True, exist_ok=True)
+    lock = CaseLock(case)
+    try:
+        lock.acquire(v.name, say)
+        state = case_state(case)
+        if state != "unstarted" or (case / SPEC_FILE).is_file():
+            _check_spec(v, case)
+        if state == "finished":
+            say(f"  {v.name}: finished before, kept")
+            return case
+        if state == "partial" and (case / SPEC_FILE).is_file():
+            say(f"  {v.name}: resuming ({resume_case(case)})")
+        else:                                 # new, or stopped while meshing
+            for p in case.iterdir():
+                if p.name != LOCK_FILE:
+                    shutil.rmtree(p) if p.is_dir() else p.unlink()
+            _prepare_in_place(v, case)
+        say(f"  {v.name}: running ({v.mesh} mesh)")
+        t0 = time.time()
+        watcher = _CaseWatcher(v.name, case)
+        with open(case / "log.Allrun", "a") as log:
+            log.write(f"# {time.strftime('%Y-%m-%d %H:%M:%S')}: ./Allrun -mesh "
+                      f"{v.mesh} -np {np_ranks}\n")
+            log.flush()
+            proc = subprocess.Popen(["./Allrun", "-mesh", v.mesh, "-np", str(np_ranks)],
+                                    cwd=case, stdout=log, stderr=subprocess.STDOUT,
+                                    pass_fds=(lock.fd,), env=_env(case))
+            lock.note(f"pid {proc.pid}, Allrun in {case}\n")
+            while True:
+                try:
+                    proc.wait(timeout=poll)
+                    break
+                except subprocess.TimeoutExpired:
+                    if progress:
+                        progress(watcher.update())
+        if proc.returncode != 0 or not is_finished(case):
+            raise RuntimeError(f"{v.name}: ./Allrun failed (exit {proc.returncode}); "
+                               f"see {case}/log.*")
+        steady = checks.steady_time(case)
+        say(f"  {v.name}: " + (f"steady at t = {steady} s" if steady is not None
+                               else "ended without the steady state")
+            + f", {time.time() - t0:.0f} s wall")
+        if progress:
+            progress(CaseProgress(v.name, "finished"))
+        return case
+    finally:
+        lock.release()
+
+
+def _prepare_in_place(v: Variant, case: Path) -> None:
+    """prepare_case into a folder that holds only the lock file."""
+    tmp = case.with_name(f".{case.name}.setup")
+    prepare_case(v, tmp)
+    for p in tmp.iterdir():
+        p.rename(case / p.name)
+    tmp.rmdir()
+
+
+def _env(case: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PWD"] = str(case.resolve())
+    return env
+
+
+class SweepProgress:
+    """The sweep's progress line: cases done/total and each running case."""
+
+    def __init__(self, total: int, done: int = 0, stream: TextIO | None = None,
+                 interval: float = 30.0, prefix: str = "") -> None:
+        self.total, self.done = total, done
+        self.stream = sys.stdout if stream is None else stream
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.interval, self.prefix = interval, prefix
+        self.running: dict[str, CaseProgress] = {}
+        self.failed = 0
+        self._lock = threading.Lock()
+        self._last = -float("inf")
+        self.t0 = time.monotonic()
+
+    def line(self) -> str:
+        parts = [f"{self.prefix}{self.done}/{self.total} cases done"]
+        if self.failed:
+            parts[0] += f", {self.failed} failed"
+        parts[0] += f", {_duration(time.monotonic() - self.t0)}"
+        if self.running:
+            parts.append("running: " + ", ".join(p.line() for p in self.running.values()))
+        return "; ".join(parts)
+
+    def update(self, p: CaseProgress) -> None:
+        with self._lock:
+            if p.stage == "finished":
+                self.running.pop(p.name, None)
+            else:
+                self.running[p.name] = p
+            self._show()
+
+    def finish(self, name: str, ok: bool = True) -> None:
+        with self._lock:
+            self.running.pop(name, None)
+            self.done += ok
+            self.failed += not ok
+            self._show(force=True)
+
+    def say(self, text: str) -> None:
+        with self._lock:
+            if self.tty:
+                self.stream.write("\r\033[K")
+            self.stream.write(text + "\n")
+            if self.tty:
+                self._show()
+
+    def _show(self, force: bool = False) -> None:
+        now = time.monotonic()
+        if self.tty:
+            self.stream.write("\r\033[K" + self.line())
+        elif force or now - self._last >= self.interval:
+            self._last = now
+            self.stream.write(self.line() + "\n")
+        self.stream.flush()
+
+
+def run_variants(variants: Sequence[Variant], workdir: str | Path, jobs: int = 2,
+                 np_ranks: int = 1, interval: float = 30.0,
+                 stream: TextIO | None = None) -> dict[str, Path | BaseException]:
+    """Run variants, ``jobs`` at a time, with a progress line (see
+    :class:`SweepProgress`).  Returns {name: case folder, or the exception
+    of a variant that failed}; one failure does not stop the others."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    done = sum(case_state(workdir / v.name) == "finished" for v in variants)
+    show = SweepProgress(len(variants), 0, stream=stream, interval=interval)
+    results: dict[str, Path | BaseException] = {}
+
+    def one(v: Variant) -> None:
+        try:
+            results[v.name] = run_variant(v, workdir, np_ranks, show.update, show.say)
+            show.finish(v.name, True)
+        except Exception as e:                # reported, the others go on
+            results[v.name] = e
+            show.say(f"  {v.name}: FAILED: {e}")
+            show.finish(v.name, False)
+
+    show.say(f"{len(variants)} cases in {workdir} ({done} finished before), "
+             f"{jobs} at a time")
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        list(pool.map(one, variants))
+    if show.tty:
+        show.stream.write("\n")
+    return {v.name: results[v.name] for v in variants}
