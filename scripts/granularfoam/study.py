@@ -1,0 +1,908 @@
+"""The paper's parameter study (Artoni et al. 2009, Figs. 4-12) in one command.
+
+Every run is the silo tutorial with Table 1, except the swept parameter:
+
+- ``mu``: friction coefficient 0.1 ... 0.6 (Figs. 6-7);
+- ``slip``: slip length lambda/dp 0.1 ... 50 (Figs. 8-9);
+- ``vout``: outlet velocity 1 ... 10 cm/s (Figs. 10-11); the top's plug
+  inflow follows;
+- ``transient``: vout ramped from 0 to 1 cm/s over 20 s from rest; the wall
+  stress at t = 10, 20, 40, 80, 400 s (Fig. 12);
+- ``shearband``: thetaStar 5, 10, 20 at lambda/dp = 0.1 (Fig. 4); the shear
+  band width is measured in every steady run, so its dependence on
+  lambda/dp comes from the ``slip`` study.
+
+Command line::
+
+    granularfoam-study [STUDY ...] [--values STUDY=V1,V2,...] [--sweep NAME=V1,...]
+                       [--mesh coarse] [-j 2] [--workdir results/study]
+                       [--output DIR] [--set NAME=VALUE] [--control KEY=VALUE]
+
+Cases with the same settings are run once (Table 1 is mu = 0.3, lambda/dp = 1
+and vout = 5 cm/s; the transient is the vout = 1 cm/s run).  They run
+``-j`` at a time in WORKDIR/<mesh>/<case> (granularfoam.sweep: resumable,
+each keeps its logs, progress shown).  Then each case is analysed (Janssen
+and Walker fits, the bin's stress ratio, the shear band), and OUTPUT
+(default WORKDIR/<mesh>/reproduction) gets results.csv, one figure per
+paper figure (fig04 ... fig12) and profiles/<study>-<value>.dat, each
+written atomically.
+
+Shear band width (:func:`shear_band_width`): at mid-bin height, the
+velocity deficit d(r) = 1 - w(r)/w_c (w = -u_z the downward velocity, w_c
+its value at the cell nearest the axis) grows from 0 in the plug to d_w at
+the wall (the slip velocity).  The width is the distance from the wall over
+which d falls to ``BAND_FRACTION`` (10%) of d_w, in particle diameters;
+between cell centres d is interpolated log-linearly (exact for an
+exponential band).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import sys
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+from foamlib import FoamCase, FoamFile
+from matplotlib.figure import Figure
+
+from . import checks
+from .analysis import case_density, case_geometry, case_gravity, fit_profile
+from .case import PARAMETERS, parse_overrides, read_case_parameters, template_dir
+from .flowfield import plot_flow_field, read_flow_field
+from .geometry import PRESETS, SiloGeometry
+from .plotting import plot_profiles, plot_wall_normal_stress
+from .results import (DEFAULT_NAME, TOP_CORNER, WallProfile, output_dir,
+                      read_wall_profile, write_times)
+from .sweep import Variant, case_state, run_variants, write_atomic
+
+#: The shear band edge: where the velocity deficit is this fraction of the wall's
+BAND_FRACTION = 0.1
+ANALYSIS_FILE = "study-analysis.json"
+ANALYSIS_VERSION = 1
+MESH_CELLS = {"coarse": 1200, "standard": 6000}
+
+
+@dataclass(frozen=True)
+class Study:
+    """A one-parameter study: value v of the study sets the case parameter
+    ``parameter`` to v * scale; ``fixed`` are its other overrides.  The
+    transient study's values are times [s] of one run."""
+
+    name: str
+    parameter: str
+    unit: str
+    label: str
+    values: tuple[float, ...]
+    scale: float = 1.0
+    fixed: Mapping[str, float] = field(default_factory=dict)
+    log_axis: bool = False
+    figures: tuple[str, str] | None = None      # (stress figure, angles figure)
+
+    def overrides(self, value: float) -> dict[str, float]:
+        """The case parameters of one value."""
+        if self.name == "transient":
+            return dict(self.fixed)
+        return {**self.fixed, self.parameter: value * self.scale}
+
+
+STUDIES: dict[str, Study] = {s.name: s for s in (
+    Study("mu", "mu", "-", r"friction coefficient $\mu$",
+          (0.1, 0.2, 0.3, 0.4, 0.5, 0.6), figures=("fig06", "fig07")),
+    Study("slip", "slipRatio", "-", r"slip length $\lambda/d_p$",
+          (0.1, 1, 2, 5, 10, 30, 50), log_axis=True, figures=("fig08", "fig09")),
+    Study("vout", "vout", "cm/s", r"outlet velocity $v_{out}$ [cm/s]",
+          (1, 2, 5, 10), scale=0.01, figures=("fig10", "fig11")),
+    Study("transient", "time", "s", "time t [s]", (10, 20, 40, 80, 400),
+          fixed={"vout": 0.01, "rampTime": 20.0}),
+    Study("shearband", "thetaStar", "m2/s2", r"$\theta^*$ [m$^2$/s$^2$]",
+          (5, 10, 20), fixed={"slipRatio": 0.1}),
+)}
+#: Time steps of the tutorial's stages are multiples of this [s]: snapshot times must be
+TIME_QUANTUM = 0.5
+
+
+@dataclass(frozen=True)
+class PlanItem:
+    """One row of results.csv: a study, its value, the case that gives it and,
+    for the transient, the time."""
+
+    study: str
+    value: float
+    case: str
+    time: float | None = None
+
+
+@dataclass
+class Plan:
+    """What the study runs: the rows, and the distinct cases behind them."""
+
+    items: list[PlanItem]
+    variants: list[Variant]
+    mesh: str
+    studies: dict[str, Study]
+
+    def variant(self, name: str) -> Variant:
+        return next(v for v in self.variants if v.name == name)
+
+
+class StudyInputError(ValueError):
+    """Bad study input; the message names the item."""
+
+
+def parse_values(item: str, text: str, study: Study | None = None) -> tuple[float, ...]:
+    """'0.1,0.2' -> (0.1, 0.2); StudyInputError naming ``item`` if the list is
+    empty or a value is not a number (or not allowed for the study)."""
+    words = [w.strip() for w in text.split(",")]
+    if not any(words):
+        raise StudyInputError(f"{item}: empty value list")
+    values = []
+    for w in words:
+        if not w:
+            raise StudyInputError(f"{item}: empty value in {text!r}")
+        try:
+            v = float(w)
+        except ValueError:
+            raise StudyInputError(f"{item}: {w!r} is not a number") from None
+        if not math.isfinite(v):
+            raise StudyInputError(f"{item}: {w!r} is not a finite number")
+        if v not in values:
+            values.append(v)
+    if study is not None:
+        for v in values:
+            if study.name == "transient":
+                if v <= 0 or abs(v / TIME_QUANTUM - round(v / TIME_QUANTUM)) > 1e-9:
+                    raise StudyInputError(
+                        f"{item}: time {v:g} s must be > 0 and a multiple of "
+                        f"{TIME_QUANTUM:g} s (a time step of the run)")
+            else:
+                try:
+                    PARAMETERS[study.parameter].check(v * study.scale)
+                except ValueError as e:
+                    raise StudyInputError(f"{item}: {e}") from None
+    return tuple(values)
+
+
+def _split(item: str, text: str) -> tuple[str, str]:
+    name, sep, rest = text.partition("=")
+    if not sep or not name.strip():
+        raise StudyInputError(f"{item} {text!r}: expected NAME=V1,V2,...")
+    return name.strip(), rest
+
+
+def parse_studies(names: Sequence[str] = (), values: Sequence[str] = (),
+                  sweeps: Sequence[str] = ()) -> dict[str, Study]:
+    """The studies to run: names (or 'all'), with ``--values STUDY=...`` value
+    lists and ``--sweep PARAMETER=...`` studies of any case parameter.
+    StudyInputError naming the bad item."""
+    chosen: list[str] = []
+    for n in names:
+        if n == "all":
+            chosen += [s for s in STUDIES if s not in chosen]
+        elif n in STUDIES:
+            chosen += [n] if n not in chosen else []
+        else:
+            raise StudyInputError(f"unknown study {n!r}; studies: "
+                                  f"{', '.join(STUDIES)}, all")
+    studies = {n: STUDIES[n] for n in chosen}
+    for text in values:
+        name, rest = _split("--values", text)
+        if name not in STUDIES:
+            raise StudyInputError(f"--values {text!r}: unknown study {name!r}; "
+                                  f"studies: {', '.join(STUDIES)}")
+        s = STUDIES[name]
+        studies[name] = replace(s, values=parse_values(f"--values {name}", rest, s))
+    numeric = [p.name for p in PARAMETERS.values() if p.kind is float]
+    for text in sweeps:
+        name, rest = _split("--sweep", text)
+        if name not in numeric:
+            raise StudyInputError(f"--sweep {text!r}: unknown parameter {name!r}; "
+                                  f"parameters: {', '.join(numeric)}")
+        if name in studies:
+            raise StudyInputError(f"--sweep {name}: given twice")
+        p = PARAMETERS[name]
+        s = Study(name, name, p.unit, f"{name} [{p.unit}]", ())
+        studies[name] = replace(s, values=parse_values(f"--sweep {name}", rest, s))
+    if not studies:
+        studies = dict(STUDIES)
+    return studies
+
+
+def _template_parameters() -> dict[str, Any]:
+    return read_case_parameters(template_dir())
+
+
+def _template_write_interval() -> float:
+    ctrl = FoamFile(template_dir() / "system" / "controlDict")
+    return float(ctrl["writeInterval"])
+
+
+def check_control(control: Mapping[str, Any]) -> None:
+    """controlDict overrides: only entries the tutorial's controlDict has."""
+    ctrl = FoamFile(template_dir() / "system" / "controlDict")
+    for k, v in control.items():
+        if k not in ctrl or k in ("functions", "libs"):
+            raise StudyInputError(f"--control {k}: the tutorial's controlDict has no "
+                                  f"entry {k!r} to set")
+        if not isinstance(v, (bool, int, float, str)):
+            raise StudyInputError(f"--control {k}: a number, switch or word, got {v!r}")
+
+
+def case_name(parameters: Mapping[str, Any]) -> str:
+    """'reference' for Table 1, else e.g. 'slipRatio-0.1_thetaStar-5'."""
+    if not parameters:
+        return "reference"
+    order = list(PARAMETERS)
+
+    def word(v: Any) -> str:
+        return str(v).lower() if isinstance(v, bool) else f"{v:g}"
+
+    return "_".join(f"{k}-{word(parameters[k])}"
+                    for k in sorted(parameters, key=order.index))
+
+
+def _differing(overrides: Mapping[str, Any], template: Mapping[str, Any]) -> dict[str, Any]:
+    out = {}
+    for k, v in overrides.items():
+        t = template.get(k)
+        if isinstance(v, bool) or isinstance(t, bool):
+            if v != t:
+                out[k] = v
+        elif t is None or not math.isclose(float(v), float(t), rel_tol=1e-12, abs_tol=0):
+            out[k] = float(v)
+    return out
+
+
+def _gcd_interval(times: Iterable[float], base: float) -> float:
+    units = [round(t / TIME_QUANTUM) for t in (*times, base)]
+    return math.gcd(*units) * TIME_QUANTUM
+
+
+def make_plan(studies: Mapping[str, Study], mesh: str = "coarse",
+              base: Mapping[str, Any] | None = None,
+              control: Mapping[str, Any] | None = None) -> Plan:
+    """The rows and distinct cases of ``studies``.  base: caseParameters
+    overrides of every case; control: controlDict entries of every case.
+    A case whose snapshot times are not write times gets a smaller
+    writeInterval."""
+    if mesh not in PRESETS:
+        raise StudyInputError(f"--mesh {mesh!r}: one of {', '.join(sorted(PRESETS))}")
+    base = dict(base or {})
+    control = dict(control or {})
+    check_control(control)
+    template = _template_parameters()
+    items: list[PlanItem] = []
+    params: dict[str, dict[str, Any]] = {}
+    snapshots: dict[str, set[float]] = {}
+    for s in studies.values():
+        if not s.values:
+            raise StudyInputError(f"study {s.name}: empty value list")
+        for v in s.values:
+            p = _differing({**base, **s.overrides(v)}, template)
+            name = case_name(p)
+            params[name] = p
+            items.append(PlanItem(s.name, v, name, v if s.name == "transient" else None))
+            if s.name == "transient":
+                snapshots.setdefault(name, set()).add(v)
+    interval = float(control.get("writeInterval", _template_write_interval()))
+    variants = []
+    for name, p in params.items():
+        ctrl = dict(control)
+        if name in snapshots:
+            w = _gcd_interval(snapshots[name], interval)
+            if w != interval:
+                ctrl["writeInterval"] = w
+        variants.append(Variant(name, mesh=mesh, parameters=p, control=ctrl))
+    # the slowest first (a small vout takes the longest to become steady)
+    vout = float(template["vout"])
+    variants.sort(key=lambda v: float(v.parameters.get("vout", vout)))
+    return Plan(items, variants, mesh, dict(studies))
+
+
+# --- the shear band ----------------------------------------------------------------
+
+def shear_band_width(r: np.ndarray, w: np.ndarray, wall_radius: float,
+                     w_wall: float | None = None,
+                     fraction: float = BAND_FRACTION) -> float:
+    """Shear band width [m] of a downward velocity profile w(r) [m/s] across a bin.
+
+    r: radii [m] of the points (cell centres on a horizontal line), w their
+    downward velocity; w_wall: the velocity at the wall (the slip velocity;
+    default: extrapolated linearly from the two outermost points).  With the
+    deficit d = 1 - w/w_c (w_c at the innermost point) and d_w its wall
+    value, the width is the distance from the wall to where d falls to
+    ``fraction`` d_w, interpolated log-linearly between points (linearly
+    where d <= 0).  NaN if there is no deficit at the wall or the band
+    reaches the innermost point (no plug).
+    """
+    r = np.asarray(r, dtype=float)
+    w = np.asarray(w, dtype=float)
+    order = np.argsort(r)
+    r, w = r[order], w[order]
+    if r.size < 2 or r[-1] >= wall_radius:
+        raise ValueError("need at least 2 points inside the wall radius")
+    if w_wall is None:
+        w_wall = w[-1] + (w[-1] - w[-2]) * (wall_radius - r[-1]) / (r[-1] - r[-2])
+    rr = np.append(r, wall_radius)
+    d = 1.0 - np.append(w, w_wall) / w[0]
+    dw = d[-1]
+    if not dw > 0:
+        return float("nan")
+    target = fraction * dw
+    for k in range(rr.size - 2, -1, -1):          # inward from the wall
+        if d[k] <= target:
+            if k == 0:                            # only the innermost point: no plug
+                return float("nan")
+            r0, r1, d0, d1 = rr[k], rr[k + 1], d[k], d[k + 1]
+            if d0 > 0:
+                s = math.log(target / d0) / math.log(d1 / d0)
+            else:
+                s = (target - d0) / (d1 - d0)
+            return float(wall_radius - (r0 + s * (r1 - r0)))
+    return float("nan")
+
+
+@dataclass(frozen=True)
+class VelocityProfile:
+    """Downward velocity w = -u_z [m/s] at height z [m] across the bin: cell
+    centres at radii r [m], and the wall's (slip) velocity w_wall at R [m]."""
+
+    z: float
+    r: np.ndarray
+    w: np.ndarray
+    R: float
+    w_wall: float
+
+
+def _rows(z: np.ndarray, tol: float = 1e-6) -> np.ndarray:
+    zs = np.unique(np.round(z / tol) * tol)
+    return zs
+
+
+def mid_bin_velocity(case: str | Path, time: str, z: float | None = None) -> VelocityProfile:
+    """The bin's velocity profile at height z (default: mid-bin), from the cell
+    centres of the two cell rows around z (interpolated linearly in z) and the
+    bin wall's face values."""
+    case = Path(case)
+    geo = case_geometry(case)
+    z = 0.5 * (geo.hopper_height + geo.free_surface_height) if z is None else z
+    f = read_flow_field(case, float(time))
+    in_bin = f.z > geo.hopper_height
+    rows = _rows(f.z[in_bin])
+    lo, hi = rows[rows <= z], rows[rows >= z]
+    if not lo.size or not hi.size:
+        raise ValueError(f"{case}: no cell rows around z = {z} m")
+    z0, z1 = lo.max(), hi.min()
+
+    def row(zr: float) -> tuple[np.ndarray, np.ndarray]:
+        m = in_bin & (np.abs(f.z - zr) < 1e-6)
+        i = np.argsort(f.r[m])
+        return f.r[m][i], -f.u_z[m][i]
+
+    r0, w0 = row(z0)
+    r1, w1 = row(z1)
+    s = 0.0 if z1 == z0 else (z - z0) / (z1 - z0)
+    w = (1 - s) * w0 + s * np.interp(r0, r1, w1)
+    t = FoamCase(case)[time]
+    C = np.asarray(t["C"].boundary_field["binWall"]["value"], dtype=float)
+    U = np.asarray(t["U"].boundary_field["binWall"]["value"], dtype=float)
+    if U.ndim == 1:
+        U = np.broadcast_to(U, C.shape)
+    i = np.argsort(C[:, 2])
+    w_wall = float(-np.interp(z, C[i, 2], U[i, 2]))
+    return VelocityProfile(z=float(z), r=r0, w=w, R=geo.bin_radius, w_wall=w_wall)
+
+
+# --- analysis of one case ----------------------------------------------------------
+
+def profile_summary(profile: WallProfile, geometry: SiloGeometry, rho: float,
+                    g: float) -> dict[str, Any]:
+    """Largest sigma_n in the bin and on the whole wall [Pa] (the top corner
+    left out), its height, and the Janssen/Walker fits (K = 1, and K free)."""
+    H, zt = geometry.free_surface_height, geometry.hopper_height
+    keep = profile.z < H - TOP_CORNER
+    z, s = profile.z[keep], profile.sigma_n[keep]
+    b = z > zt
+    i = int(np.argmax(s))
+    out: dict[str, Any] = {
+        "sigma_n_bin_max": float(s[b].max()), "sigma_n_peak": float(s[i]),
+        "z_peak": float(z[i]), "sigma_n_outlet": float(s[0]),
+    }
+    try:
+        fit = fit_profile(profile, geometry, rho, g, K=1.0).summary()
+        out.update({k: fit[k] for k in ("phi", "phi_err", "phi_w_bin", "phi_w_bin_err",
+                                        "phi_w_hopper", "phi_w_hopper_err",
+                                        "rms_bin", "rms_hopper")})
+    except (ValueError, RuntimeError) as e:
+        out["fit_error"] = str(e)
+    try:
+        out["K_fit"] = fit_profile(profile, geometry, rho, g, K=None).janssen.K
+    except (ValueError, RuntimeError) as e:
+        out["K_fit_error"] = str(e)
+    return out
+
+
+def _final_time(case: Path) -> str:
+    return write_times(case)[-1]
+
+
+def analyse_case(case: str | Path, snapshots: Iterable[float] = (),
+                 force: bool = False) -> dict[str, Any]:
+    """Everything the study reads from a finished case, cached in
+    case/study-analysis.json (written atomically; redone when the case's
+    final time changes, a snapshot is missing from it, or ``force``)."""
+    case = Path(case)
+    path = case / ANALYSIS_FILE
+    final = _final_time(case)
+    wanted = sorted({f"{t:g}" for t in snapshots})
+    if path.is_file() and not force:
+        old = json.loads(path.read_text())
+        if (old.get("version") == ANALYSIS_VERSION and old.get("time") == final
+                and all(t in old.get("snapshots", {}) for t in wanted)):
+            return old
+    geo = case_geometry(case)
+    rho = case_density(case) or 1000.0
+    g = case_gravity(case) or 9.81
+    params = read_case_parameters(case)
+    out: dict[str, Any] = {"version": ANALYSIS_VERSION, "case": case.name, "time": final,
+                           "steady_time": checks.steady_time(case),
+                           **profile_summary(read_wall_profile(case, final), geo, rho, g)}
+    try:
+        out["K"] = checks.stress_ratio(case, final)["K_mean"]
+    except Exception as e:                         # postProcess failed: say so
+        out["K_error"] = str(e)
+    try:
+        out["force_residual"] = checks.force_balance(case)["residual"]
+    except Exception as e:
+        out["force_error"] = str(e)
+    try:
+        b = checks.bounds_report(case, final)
+        out["cells_at_bounds"] = max(b[z][k] for z in ("bin", "hopper")
+                                     for k in ("at_thetaMin", "at_nuMax"))
+    except Exception as e:
+        out["bounds_error"] = str(e)
+    try:
+        vp = mid_bin_velocity(case, final)
+        width = shear_band_width(vp.r, vp.w, vp.R, vp.w_wall)
+        out["shear_band"] = {"z": vp.z, "R": vp.R, "r": vp.r.tolist(),
+                             "w": vp.w.tolist(), "w_wall": vp.w_wall,
+                             "width": width, "width_dp": width / float(params["dp"])}
+    except Exception as e:
+        out["shear_band_error"] = str(e)
+    times = {float(t): t for t in write_times(case)}
+    snaps: dict[str, Any] = {}
+    for t in wanted:
+        name = next((n for v, n in times.items() if abs(v - float(t)) < 1e-9), None)
+        if name is None:
+            snaps[t] = {"error": f"no wall-stress table at t = {t} s (the run ended at "
+                                 f"t = {final} s)"}
+        else:
+            snaps[t] = {"time": name, **profile_summary(read_wall_profile(case, name),
+                                                        geo, rho, g)}
+    out["snapshots"] = snaps
+    write_atomic(path, json.dumps(out, indent=2) + "\n")
+    return out
+
+
+# --- results: the table, the profiles, the figures ---------------------------------
+
+COLUMNS = ("study", "value", "unit", "case", "mesh", "time", "steady_time",
+           "phi", "phi_err", "phi_w_bin", "phi_w_bin_err", "phi_w_hopper",
+           "phi_w_hopper_err", "K", "K_fit", "sigma_n_bin_max", "sigma_n_peak",
+           "z_peak", "shear_band_width_dp", "force_residual", "cells_at_bounds", "note")
+
+
+def _fmt(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return ""
+        return f"{value:.{digits}g}"
+    return str(value)
+
+
+def result_rows(plan: Plan, analyses: Mapping[str, dict[str, Any] | BaseException]
+                ) -> list[dict[str, str]]:
+    """One row per plan item (results.csv); a failed case gives a row with its error."""
+    rows = []
+    for it in plan.items:
+        s = plan.studies[it.study]
+        row = {c: "" for c in COLUMNS}
+        row.update(study=it.study, value=f"{it.value:g}", unit=s.unit, case=it.case,
+                   mesh=plan.mesh)
+        a = analyses.get(it.case)
+        if isinstance(a, BaseException) or a is None:
+            row["note"] = f"failed: {a}" if a is not None else "not run"
+            rows.append(row)
+            continue
+        src = a
+        if it.time is not None:
+            src = a["snapshots"].get(f"{it.time:g}", {"error": "not analysed"})
+            if "error" in src:
+                row["note"] = src["error"]
+                rows.append(row)
+                continue
+            row["time"] = src["time"]
+        else:
+            row["time"] = a["time"]
+            row["steady_time"] = _fmt(a.get("steady_time"))
+            row["K"] = _fmt(a.get("K"), 3)
+            row["force_residual"] = _fmt(a.get("force_residual"), 2)
+            row["cells_at_bounds"] = _fmt(a.get("cells_at_bounds"), 2)
+            sb = a.get("shear_band") or {}
+            row["shear_band_width_dp"] = _fmt(sb.get("width_dp"), 3)
+            if a.get("steady_time") is None:
+                row["note"] = "not steady"
+        for k in ("phi", "phi_err", "phi_w_bin", "phi_w_bin_err", "phi_w_hopper",
+                  "phi_w_hopper_err"):
+            row[k] = _fmt(src.get(k), 4)
+        row["K_fit"] = _fmt(src.get("K_fit"), 3)
+        for k in ("sigma_n_bin_max", "sigma_n_peak"):
+            row[k] = _fmt(src.get(k), 5)
+        row["z_peak"] = _fmt(src.get("z_peak"), 4)
+        if "fit_error" in src:
+            row["note"] = (row["note"] + "; " if row["note"] else "") + "fit failed"
+        rows.append(row)
+    return rows
+
+
+def write_results_csv(rows: Sequence[Mapping[str, str]], path: str | Path) -> Path:
+    """results.csv, written atomically (a temporary file, then a rename)."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({c: r.get(c, "") for c in COLUMNS})
+    return write_atomic(path, buf.getvalue())
+
+
+def write_profile_table(case: str | Path, time: str, path: str | Path,
+                        header: str, name: str = DEFAULT_NAME) -> Path:
+    """The wall-stress table of one time in the function object's format: the
+    hopperWall rows, then the binWall rows (each sorted by z), as written."""
+    base = output_dir(case, name) / time
+    lines = [f"# {header}",
+             "# rows: hopperWall, then binWall (granularWallStress tables, sorted by z)",
+             "# x y z sigma_n tau_w mu_w area"]
+    for patch in ("hopperWall", "binWall"):
+        lines += [l for l in (base / f"{patch}.dat").read_text().splitlines()
+                  if l.strip() and not l.lstrip().startswith("#")]
+    return write_atomic(path, "\n".join(lines) + "\n")
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    return write_atomic(path, buf.getvalue())
+
+
+def _mesh_text(mesh: str) -> str:
+    n = MESH_CELLS.get(mesh)
+    return f"{mesh} mesh" + (f" ({n} cells)" if n else "")
+
+
+def plot_angles(xs: Sequence[float], rows: Sequence[Mapping[str, float]],
+                label: str, title: str, log_axis: bool = False,
+                tan_vs_mu: bool = False) -> Figure:
+    """Fitted phi, phi_w bin and phi_w hopper [deg] vs a parameter (Figs. 7, 9,
+    11); with tan_vs_mu a second panel: tan(phi) and tan(phi_w) vs mu."""
+    fig = Figure(figsize=(8.4 if tan_vs_mu else 4.8, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2 if tan_vs_mu else 1, squeeze=False)[0]
+    ax = axes[0]
+    for key, mk, name in (("phi", "o", r"$\phi$"), ("phi_w_bin", "s", r"$\phi_w$ bin"),
+                          ("phi_w_hopper", "^", r"$\phi_w$ hopper")):
+        x = [v for v, r in zip(xs, rows) if r.get(key) is not None]
+        y = [r[key] for r in rows if r.get(key) is not None]
+        e = [r.get(key + "_err") or 0 for r in rows if r.get(key) is not None]
+        ax.errorbar(x, y, yerr=e, marker=mk, ms=5, mfc="none", capsize=2, label=name)
+    ax.set_xlabel(label)
+    ax.set_ylabel("fitted angle [deg]")
+    if log_axis:
+        ax.set_xscale("log")
+    ax.set_ylim(bottom=0)
+    ax.legend(frameon=False, fontsize=8)
+    ax.grid(alpha=0.3)
+    if tan_vs_mu:
+        ax = axes[1]
+        mu = np.asarray(xs, dtype=float)
+        for key, mk, name in (("phi", "o", r"tan $\phi$"),
+                              ("phi_w_bin", "s", r"tan $\phi_w$ bin"),
+                              ("phi_w_hopper", "^", r"tan $\phi_w$ hopper")):
+            x = [v for v, r in zip(xs, rows) if r.get(key) is not None]
+            y = [math.tan(math.radians(r[key])) for r in rows if r.get(key) is not None]
+            ax.plot(x, y, marker=mk, mfc="none", label=name)
+        m = np.linspace(0, max(mu.max(), 0.1) * 1.05, 50)
+        ax.plot(m, m, "k:", lw=0.8, label=r"tan = $\mu$")
+        ax.set_xlabel(label)
+        ax.set_ylabel("tan(angle) [-]")
+        ax.set_xlim(left=0)
+        ax.set_ylim(bottom=0)
+        ax.legend(frameon=False, fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def plot_shear_band(profiles: Sequence[tuple[str, Mapping[str, Any]]],
+                    slip_profiles: Sequence[tuple[str, Mapping[str, Any]]],
+                    theta_star: Sequence[tuple[float, float]],
+                    slip: Sequence[tuple[float, float]], dp: float,
+                    title: str) -> Figure:
+    """Fig. 4's measurement: w/w_c vs distance from the wall [dp] at mid-bin
+    (thetaStar series and lambda/dp series), and the band width vs thetaStar
+    and vs lambda/dp."""
+    fig = Figure(figsize=(9.0, 7.0), layout="constrained")
+    axes = fig.subplots(2, 2)
+
+    def panel(ax, items, legend):
+        for label, sb in items:
+            R = sb["R"]
+            r = np.append(sb["r"], R)
+            w = np.append(sb["w"], sb["w_wall"])
+            ax.plot((R - r) / dp, w / sb["w"][0], marker="o", ms=3, mfc="none",
+                    label=f"{label}: {sb['width_dp']:.3g} $d_p$")
+        ax.set_xlabel(r"distance from the wall $(R - r)/d_p$")
+        ax.set_ylabel(r"$w/w_c$ at mid-bin")
+        ax.set_xlim(left=0)
+        ax.legend(title=legend, frameon=False, fontsize=8)
+        ax.grid(alpha=0.3)
+
+    panel(axes[0, 0], profiles, r"$\theta^*$ ($\lambda/d_p$ = 0.1)")
+    panel(axes[0, 1], slip_profiles, r"$\lambda/d_p$ ($\theta^*$ = 10)")
+    ax = axes[1, 0]
+    if theta_star:
+        x, y = np.array(theta_star, dtype=float).T
+        ax.plot(x, y, "o-", mfc="none")
+        ok = np.isfinite(y)
+        if ok.sum() >= 2:
+            a, b = np.polyfit(x[ok], y[ok], 1)
+            xx = np.linspace(0, x.max() * 1.05, 20)
+            ax.plot(xx, a * xx + b, "k:", lw=0.8,
+                    label=f"line: {a:.3g} $d_p$ per m$^2$/s$^2$ + {b:.3g} $d_p$")
+            ax.legend(frameon=False, fontsize=8)
+    ax.set_xlabel(r"$\theta^*$ [m$^2$/s$^2$] ($\lambda/d_p$ = 0.1)")
+    ax.set_ylabel(r"shear band width [$d_p$]")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax = axes[1, 1]
+    if slip:
+        x, y = np.array(slip, dtype=float).T
+        ax.plot(x, y, "s-", mfc="none")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$\lambda/d_p$ ($\theta^*$ = 10)")
+    ax.set_ylabel(r"shear band width [$d_p$]")
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    fig.suptitle(title + f"\nwidth: where the velocity deficit falls to "
+                 f"{BAND_FRACTION:g} of its wall value", fontsize=10)
+    return fig
+
+
+def write_outputs(plan: Plan, workdir: Path, analyses: Mapping[str, Any],
+                  output: Path) -> list[Path]:
+    """results.csv, profiles/<study>-<value>.dat and the figures into output."""
+    output.mkdir(parents=True, exist_ok=True)
+    written = [write_results_csv(result_rows(plan, analyses), output / "results.csv")]
+    ok = {n: a for n, a in analyses.items() if isinstance(a, dict)}
+    mesh = _mesh_text(plan.mesh)
+
+    def case(name: str) -> Path:
+        return workdir / name
+
+    for it in plan.items:
+        a = ok.get(it.case)
+        if a is None:
+            continue
+        if it.time is not None:
+            snap = a["snapshots"].get(f"{it.time:g}", {})
+            if "time" not in snap:
+                continue
+            t = snap["time"]
+        else:
+            t = a["time"]
+        header = (f"study {it.study}, value {it.value:g} "
+                  f"[{plan.studies[it.study].unit}], case {it.case}, {mesh}, t = {t} s")
+        written.append(write_profile_table(case(it.case), t,
+                                           output / "profiles" / f"{it.study}-{it.value:g}.dat",
+                                           header))
+    geo = None
+    for name in ok:
+        geo = case_geometry(case(name))
+        break
+    if geo is None:
+        return written
+    zt = geo.hopper_height
+    # Fig. 5: Table 1
+    if "reference" in ok:
+        c = case("reference")
+        prof = read_wall_profile(c, ok["reference"]["time"])
+        fit = fit_profile(prof, geo, case_density(c) or 1000.0, case_gravity(c) or 9.81)
+        fig = plot_wall_normal_stress(fit, prof, None,
+                                      title=f"Fig. 5: Table 1, {mesh}, t = {prof.time} s")
+        written.append(_save(fig, output / "fig05-wall-normal-stress.png"))
+    for s in plan.studies.values():
+        items = [it for it in plan.items if it.study == s.name and it.case in ok]
+        if not items:
+            continue
+        if s.name == "transient":
+            curves = []
+            for it in items:
+                snap = ok[it.case]["snapshots"].get(f"{it.value:g}", {})
+                if "time" in snap:
+                    p = read_wall_profile(case(it.case), snap["time"])
+                    curves.append((f"t = {it.value:g} s", p.z, p.sigma_n))
+            fig = plot_profiles(curves, None, parameter="vout 0 -> 1 cm/s in 20 s",
+                                hopper_height=zt,
+                                title=f"Fig. 12: start-up, wall normal stress, {mesh}")
+            fig.axes[0].set_ylim(0, 1.5 * zt)
+            written.append(_save(fig, output / "fig12-transient.png"))
+            continue
+        if s.name == "shearband":
+            continue
+        curves = []
+        for it in items:
+            p = read_wall_profile(case(it.case), ok[it.case]["time"])
+            curves.append((f"{it.value:g}", p.z, p.sigma_n))
+        if s.figures:
+            stress, angles = (f"{f}-{s.name}" for f in s.figures)
+            prefix = f"Fig. {int(s.figures[0][3:])}: ", f"Fig. {int(s.figures[1][3:])}: "
+        else:
+            stress = angles = f"sweep-{s.name}"
+            prefix = "", ""
+        fig = plot_profiles(curves, None, parameter=s.label, hopper_height=zt,
+                            title=prefix[0] + f"wall normal stress vs {s.name}, {mesh}")
+        written.append(_save(fig, output / f"{stress}-stress.png"))
+        fig = plot_angles([it.value for it in items], [ok[it.case] for it in items],
+                          s.label, prefix[1] + f"fitted angles vs {s.name} (K = 1), {mesh}",
+                          log_axis=s.log_axis, tan_vs_mu=(s.name == "mu"))
+        written.append(_save(fig, output / f"{angles}-angles.png"))
+    # Fig. 4: the shear band
+    if "shearband" in plan.studies:
+        sb_items = [it for it in plan.items if it.study == "shearband" and it.case in ok
+                    and "shear_band" in ok[it.case]]
+        slip_items = [it for it in plan.items if it.study == "slip" and it.case in ok
+                      and "shear_band" in ok[it.case]]
+        dp = float(read_case_parameters(case(sb_items[0].case if sb_items else
+                                             next(iter(ok))))["dp"])
+        shown_slip = [it for it in slip_items if it.value in (0.1, 1, 10)] or slip_items
+        fig = plot_shear_band(
+            [(f"{it.value:g}", ok[it.case]["shear_band"]) for it in sb_items],
+            [(f"{it.value:g}", ok[it.case]["shear_band"]) for it in shown_slip],
+            [(it.value, ok[it.case]["shear_band"]["width_dp"]) for it in sb_items],
+            [(it.value, ok[it.case]["shear_band"]["width_dp"]) for it in slip_items],
+            dp, f"Fig. 4: shear band at mid-bin height, {mesh}")
+        written.append(_save(fig, output / "fig04-shear-band.png"))
+        ref = next((it for it in sb_items if it.value == 10), sb_items[0] if sb_items else None)
+        if ref is not None:
+            c = case(ref.case)
+            fld = read_flow_field(c, float(ok[ref.case]["time"]))
+            fig = plot_flow_field(fld, geo, None,
+                                  title=f"Fig. 4: flow field, lambda/dp = 0.1, "
+                                        f"thetaStar = {ref.value:g}, {mesh}, "
+                                        f"t = {fld.time:g} s")
+            written.append(_save(fig, output / "fig04-flow-field.png"))
+    return written
+
+
+# --- the command -------------------------------------------------------------------
+
+def run_study(plan: Plan, workdir: Path, output: Path, jobs: int = 2, np_ranks: int = 1,
+              interval: float = 30.0, run: bool = True, reanalyse: bool = False
+              ) -> dict[str, Any]:
+    """Run the plan's cases (unless run=False: only those finished), analyse
+    them, write the outputs.  Returns {case: analysis or exception}."""
+    cases_dir = workdir / plan.mesh
+    if run:
+        runs = run_variants(plan.variants, cases_dir, jobs, np_ranks, interval)
+    else:
+        runs = {v.name: (cases_dir / v.name if case_state(cases_dir / v.name) == "finished"
+                         else RuntimeError("not finished"))
+                for v in plan.variants}
+    snapshots: dict[str, list[float]] = {}
+    for it in plan.items:
+        if it.time is not None:
+            snapshots.setdefault(it.case, []).append(it.time)
+    analyses: dict[str, Any] = {}
+    for name, r in runs.items():
+        if isinstance(r, BaseException):
+            analyses[name] = r
+            continue
+        try:
+            analyses[name] = analyse_case(r, snapshots.get(name, ()), force=reanalyse)
+        except Exception as e:
+            print(f"  {name}: analysis failed: {e}", flush=True)
+            analyses[name] = e
+    written = write_outputs(plan, cases_dir, analyses, output)
+    print(f"granularfoam-study: {len(written)} files in {output} "
+          f"({_mesh_text(plan.mesh)})", flush=True)
+    return analyses
+
+
+def _parse_control(items: Sequence[str]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for text in items:
+        key, sep, value = text.partition("=")
+        if not sep or not key:
+            raise StudyInputError(f"--control {text!r}: expected KEY=VALUE")
+        for conv in (int, float):
+            try:
+                out[key] = conv(value)
+                break
+            except ValueError:
+                pass
+        else:
+            out[key] = value
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="granularfoam-study", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("studies", nargs="*", metavar="STUDY",
+                   help=f"{', '.join(STUDIES)} or all (default: all, unless --sweep)")
+    p.add_argument("--values", action="append", default=[], metavar="STUDY=V1,V2,...",
+                   help="other values for a study (vout in cm/s, transient in s)")
+    p.add_argument("--sweep", action="append", default=[], metavar="NAME=V1,V2,...",
+                   help="a study of any case parameter (granularfoam-setup --help lists them)")
+    p.add_argument("--mesh", default="coarse", help="mesh preset (default: %(default)s)")
+    p.add_argument("-j", "--jobs", type=int, default=2,
+                   help="cases run at once (default: %(default)s)")
+    p.add_argument("-np", type=int, default=1, dest="np_ranks",
+                   help="MPI ranks per case (default: %(default)s)")
+    p.add_argument("--workdir", type=Path, default=Path("results") / "study",
+                   help="cases go to WORKDIR/<mesh>/ (default: %(default)s)")
+    p.add_argument("--output", type=Path, default=None,
+                   help="results.csv, figures, profiles (default: WORKDIR/<mesh>/reproduction)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a caseParameters override for every case")
+    p.add_argument("--control", action="append", default=[], metavar="KEY=VALUE",
+                   help="a controlDict entry for every case (e.g. endTime=100)")
+    p.add_argument("--interval", type=float, default=30.0,
+                   help="seconds between progress lines off a terminal (default: %(default)s)")
+    p.add_argument("--list", action="store_true", help="print the cases and stop")
+    p.add_argument("--no-run", action="store_true",
+                   help="only analyse the finished cases and write the outputs")
+    p.add_argument("--reanalyse", action="store_true", help="redo the cached analyses")
+    args = p.parse_args(argv)
+    try:
+        if args.jobs < 1:
+            raise StudyInputError(f"-j {args.jobs}: must be >= 1")
+        if args.np_ranks < 1:
+            raise StudyInputError(f"-np {args.np_ranks}: must be >= 1")
+        studies = parse_studies(args.studies or ([] if args.sweep else ["all"]),
+                                args.values, args.sweep)
+        try:
+            base = parse_overrides(args.set)
+        except ValueError as e:
+            raise StudyInputError(f"--set: {e}") from None
+        plan = make_plan(studies, args.mesh, base, _parse_control(args.control))
+    except StudyInputError as e:
+        p.error(str(e))
+    output = args.output or args.workdir / plan.mesh / "reproduction"
+    print(f"granularfoam-study: {len(plan.items)} results from {len(plan.variants)} "
+          f"cases, {_mesh_text(plan.mesh)}, in {args.workdir / plan.mesh}", flush=True)
+    if args.list:
+        for v in plan.variants:
+            rows = [f"{it.study}={it.value:g}" for it in plan.items if it.case == v.name]
+            print(f"  {v.name:<32} {', '.join(rows)}")
+        return 0
+    analyses = run_study(plan, args.workdir, output, args.jobs, args.np_ranks,
+                         args.interval, run=not args.no_run, reanalyse=args.reanalyse)
+    failed = [n for n, a in analyses.items() if isinstance(a, BaseException)]
+    if failed:
+        print(f"granularfoam-study: {len(failed)} case(s) failed or unfinished: "
+              f"{', '.join(failed)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
