@@ -1,0 +1,391 @@
+"""The study runner (granularfoam.study, granularfoam.sweep) without the solver:
+bad sweep input, the plan, resuming fake finished and half-finished case
+folders, atomic writes of results.csv, the shear band width on analytic
+profiles."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from granularfoam import study, sweep
+from granularfoam.results import read_table
+from granularfoam.runs import END_DIVIDER
+from granularfoam.study import (PlanItem, StudyInputError, make_plan, parse_studies,
+                                parse_values, result_rows, shear_band_width,
+                                write_profile_table, write_results_csv)
+from granularfoam.sweep import (Variant, case_state, resume_case, run_variant,
+                                write_atomic)
+
+
+# --- bad input: an error naming the item, before anything runs ---------------------
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"values": ["mu="]}, "--values mu: empty value list"),
+    ({"values": ["mu=,"]}, "--values mu: empty value list"),
+    ({"values": ["mu=0.1,,0.2"]}, "--values mu: empty value in '0.1,,0.2'"),
+    ({"values": ["mu=0.1,abc"]}, "--values mu: 'abc' is not a number"),
+    ({"values": ["slip=nan"]}, "--values slip: 'nan' is not a finite number"),
+    ({"values": ["mu=-0.1"]}, "--values mu: parameter 'mu' must be > 0"),
+    ({"values": ["vout=-1"]}, "--values vout: parameter 'vout' must be >= 0"),
+    ({"values": ["transient=10,15.2"]}, "--values transient: time 15.2 s must be > 0 "
+                                        "and a multiple of 0.5 s"),
+    ({"values": ["friction=0.1"]}, "unknown study 'friction'"),
+    ({"values": ["mu"]}, "--values 'mu': expected NAME=V1,V2,..."),
+    ({"names": ["friction"]}, "unknown study 'friction'; studies: mu, slip, vout, "
+                              "transient, shearband, all"),
+    ({"sweeps": ["thetaStr=5,10"]}, "--sweep 'thetaStr=5,10': unknown parameter "
+                                    "'thetaStr'"),
+    ({"sweeps": ["thetaStar="]}, "--sweep thetaStar: empty value list"),
+    ({"sweeps": ["thetaStar=5,ten"]}, "--sweep thetaStar: 'ten' is not a number"),
+    ({"sweeps": ["solveTheta=1"]}, "unknown parameter 'solveTheta'"),
+])
+def test_bad_study_input_names_the_item(kwargs, message):
+    with pytest.raises(StudyInputError) as e:
+        parse_studies(**kwargs)
+    assert message in str(e.value)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--values", "mu="], "--values mu: empty value list"),
+    (["mu", "--values", "mu=0.1,x"], "--values mu: 'x' is not a number"),
+    (["--sweep", "nosuch=1"], "unknown parameter 'nosuch'"),
+    (["--set", "mu=abc"], "--set: parameter 'mu' must be a number"),
+    (["--set", "nosuch=1"], "--set: unknown parameter 'nosuch'"),
+    (["--control", "nosuchEntry=1"], "--control nosuchEntry: the tutorial's "
+                                     "controlDict has no entry"),
+    (["--mesh", "huge"], "--mesh 'huge'"),
+    (["-j", "0"], "-j 0: must be >= 1"),
+])
+def test_bad_command_line_stops_before_anything_runs(tmp_path, capsys, args, message):
+    work = tmp_path / "work"
+    with pytest.raises(SystemExit) as e:
+        study.main([*args, "--workdir", str(work)])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "granularfoam-study: error:" in err and message in err
+    assert not work.exists()                  # nothing set up, nothing run
+
+
+def test_values_are_parsed_deduplicated_and_scaled():
+    assert parse_values("x", " 1, 2,1 ,5") == (1.0, 2.0, 5.0)
+    s = parse_studies(["vout"], ["vout=1,10"])["vout"]
+    assert s.overrides(10) == {"vout": pytest.approx(0.1)}
+    assert list(parse_studies()) == list(study.STUDIES)       # default: all
+    only = parse_studies(sweeps=["thetaStar=5,20"])
+    assert list(only) == ["thetaStar"] and only["thetaStar"].values == (5.0, 20.0)
+
+
+def test_plan_runs_each_distinct_case_once():
+    plan = make_plan(parse_studies())
+    names = [v.name for v in plan.variants]
+    assert len(names) == len(set(names)) == 17
+    assert len(plan.items) == 6 + 7 + 4 + 5 + 3
+    by = {(it.study, it.value): it.case for it in plan.items}
+    # Table 1 is one case: mu = 0.3, lambda/dp = 1, vout = 5 cm/s
+    assert by["mu", 0.3] == by["slip", 1] == by["vout", 5] == "reference"
+    assert plan.variant("reference").parameters == {}
+    # the transient is the vout = 1 cm/s run (the tutorial ramps over 20 s)
+    assert {by["transient", t] for t in (10, 20, 40, 80, 400)} == {by["vout", 1]}
+    assert by["shearband", 10] == by["slip", 0.1] == "slipRatio-0.1"
+    assert plan.variant("thetaStar-5_slipRatio-0.1").parameters == \
+        {"thetaStar": 5.0, "slipRatio": 0.1}
+    assert plan.variant("vout-0.01").control == {}          # 10 s writes hit them all
+    assert names[0] == "vout-0.01"                           # the slowest first
+
+
+def test_plan_writes_the_snapshot_times_and_keeps_the_base_overrides():
+    plan = make_plan(parse_studies(["transient"], ["transient=15,40"]), mesh="standard",
+                     base={"theta0": 2.0}, control={"endTime": 100})
+    (v,) = plan.variants
+    assert v.mesh == "standard"
+    assert v.parameters == {"vout": 0.01, "theta0": 2.0}
+    assert v.control == {"endTime": 100, "writeInterval": 5.0}
+
+
+# --- resuming: fake finished and half-finished case folders -----------------------
+
+def _write_foam(path, body="x 1;\n"):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(b"FoamFile {}\n" + body.encode() + END_DIVIDER + b"\n")
+
+
+def _time(case, t, fields=("U", "p_rgh", "p", "theta", "phi")):
+    for f in fields:
+        _write_foam(case / t / f)
+    _write_foam(case / t / "uniform" / "time")
+
+
+def _fake_case(tmp_path, variant, state):
+    """A case folder as the runner leaves it: set up, and run to a state."""
+    case = tmp_path / variant.name
+    (case / "system").mkdir(parents=True)
+    _write_foam(case / "system" / "controlDict", "endTime 1000;\n")
+    (case / sweep.SPEC_FILE).write_text(json.dumps(variant.spec()))
+    _time(case, "0")
+    if state == "unstarted":
+        return case
+    (case / "log.granularPimpleFoam.startup").write_text("Time = 10\n\nEnd\n\n")
+    _time(case, "10")
+    _time(case, "20")
+    if state == "startup-killed":
+        (case / "log.granularPimpleFoam.startup").write_text("Time = 20\nTime = 20.1\n")
+        os.replace(case / "system" / "controlDict", case / "system" / "controlDict.main")
+        _write_foam(case / "system" / "controlDict", "endTime 40;\n")
+        _write_foam(case / "30" / "U")                  # killed while writing 30
+        (case / "30" / "p").write_bytes(b"FoamFile {}\n(1 2")
+        return case
+    (case / "log.granularPimpleFoam.steady").write_text("Time = 20.5\nTime = 21\n")
+    if state == "finished":
+        (case / "log.granularPimpleFoam.steady").write_text(
+            "steady state reached at t = 21; writing\nEnd\n")
+        (case / "log.granularPimpleFoam").write_text(
+            (case / "log.granularPimpleFoam.steady").read_text())
+    return case
+
+
+def test_case_state(tmp_path):
+    v = Variant("c")
+    assert case_state(tmp_path / "none") == "new"
+    for state, expected in [("unstarted", "unstarted"), ("startup-killed", "partial"),
+                            ("steady-killed", "partial"), ("finished", "finished")]:
+        case = _fake_case(tmp_path / state, v, state)
+        assert case_state(case) == expected, state
+
+
+def test_resume_after_a_kill_in_the_startup_stage(tmp_path):
+    case = _fake_case(tmp_path, Variant("c"), "startup-killed")
+    what = resume_case(case)
+    # the start-up stage's edited controlDict is replaced by the original
+    assert "endTime 1000" in (case / "system" / "controlDict").read_text()
+    assert not (case / "system" / "controlDict.main").exists()
+    # the half-written time 30 is set aside, the restart is from 20
+    assert (case / "30.incomplete").is_dir() and not (case / "30").exists()
+    assert "restart from t = 20" in what
+    # the interrupted stage's log is kept under another name: Allrun reruns it
+    assert not (case / "log.granularPimpleFoam.startup").exists()
+    assert (case / "log.granularPimpleFoam.startup.1").read_text().endswith("20.1\n")
+
+
+def test_resume_after_a_kill_in_the_steady_stage(tmp_path):
+    case = _fake_case(tmp_path, Variant("c"), "steady-killed")
+    (case / "log.granularPimpleFoam.steady.1").write_text("an earlier resume\n")
+    resume_case(case)
+    # the finished start-up stage is kept (Allrun skips it), the steady one rerun
+    assert (case / "log.granularPimpleFoam.startup").is_file()
+    assert not (case / "log.granularPimpleFoam.steady").exists()
+    assert (case / "log.granularPimpleFoam.steady.1").read_text() == "an earlier resume\n"
+    assert (case / "log.granularPimpleFoam.steady.2").read_text() == "Time = 20.5\nTime = 21\n"
+
+
+def _fake_allrun(case, text="Time = 30\nEnd\n"):
+    """An Allrun that records its call and finishes the case as Allrun does."""
+    allrun = case / "Allrun"
+    allrun.write_text("#!/bin/sh\necho \"$@\" >> calls\n"
+                      f"printf '{text}' > log.granularPimpleFoam.steady\n"
+                      "cp log.granularPimpleFoam.steady log.granularPimpleFoam\n")
+    allrun.chmod(0o755)
+
+
+def test_finished_case_is_kept_and_half_finished_one_resumed(tmp_path):
+    v = Variant("c", parameters={"mu": 0.2})
+    done = _fake_case(tmp_path / "a", v, "finished")
+    before = {p: p.stat().st_mtime_ns for p in done.rglob("*") if p.is_file()}
+    said = []
+    assert run_variant(v, tmp_path / "a", say=said.append) == done
+    assert said == ["  c: finished before, kept"]
+    after = {p: p.stat().st_mtime_ns for p in done.rglob("*") if p.is_file()
+             if p.name != sweep.LOCK_FILE}
+    assert after == before                       # nothing rewritten, nothing rerun
+    half = _fake_case(tmp_path / "b", v, "steady-killed")
+    _fake_allrun(half)
+    said = []
+    run_variant(v, tmp_path / "b", say=said.append, poll=0.05)
+    assert said[0].startswith("  c: resuming (restart from t = 20; "
+                              "log.granularPimpleFoam.steady kept as "
+                              "log.granularPimpleFoam.steady.1)")
+    assert (half / "calls").read_text() == "-mesh coarse -np 1\n"
+    assert case_state(half) == "finished"
+    assert (half / "20").is_dir()                # the writes are kept
+
+
+def test_a_case_set_up_for_other_settings_is_not_reused(tmp_path):
+    _fake_case(tmp_path, Variant("c", parameters={"mu": 0.2}), "finished")
+    with pytest.raises(ValueError, match="was set up for other settings"):
+        run_variant(Variant("c", parameters={"mu": 0.25}), tmp_path, say=lambda t: None)
+
+
+def test_failed_allrun_is_an_error_and_the_case_stays_resumable(tmp_path):
+    v = Variant("c")
+    case = _fake_case(tmp_path, v, "steady-killed")
+    (case / "Allrun").write_text("#!/bin/sh\necho 'Time = 22' > log.granularPimpleFoam.steady\n"
+                                 "exit 1\n")
+    (case / "Allrun").chmod(0o755)
+    with pytest.raises(RuntimeError, match=r"c: ./Allrun failed \(exit 1\)"):
+        run_variant(v, tmp_path, say=lambda t: None, poll=0.05)
+    assert case_state(case) == "partial"
+
+
+def test_a_case_locked_by_another_process_is_waited_for(tmp_path):
+    """A solver left running by a killed sweep holds the case's lock: the next
+    sweep waits for it instead of running a second solver in the case."""
+    v = Variant("c")
+    case = _fake_case(tmp_path, v, "finished")
+    holder = subprocess.Popen(
+        [sys.executable, "-c",
+         "import fcntl, os, sys, time\n"
+         f"fd = os.open({str(case / sweep.LOCK_FILE)!r}, os.O_RDWR | os.O_CREAT)\n"
+         "fcntl.flock(fd, fcntl.LOCK_EX)\n"
+         "os.write(fd, b'pid %d, Allrun' % os.getpid())\n"
+         "print('locked', flush=True)\ntime.sleep(1.5)\n"],
+        stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "locked"
+    said = []
+    t0 = time.monotonic()
+    run_variant(v, tmp_path, say=said.append)
+    assert time.monotonic() - t0 > 0.5
+    assert said[0] == f"c: still being run by another process (pid {holder.pid}, " \
+                      "Allrun); waiting for it to end"
+    assert said[1] == "  c: finished before, kept"
+    holder.wait()
+
+
+# --- atomic writes ---------------------------------------------------------------
+
+def _rows():
+    plan = study.Plan([PlanItem("mu", 0.1, "mu-0.1"), PlanItem("mu", 0.2, "mu-0.2"),
+                       PlanItem("transient", 10, "vout-0.01", 10.0)], [], "coarse",
+                      dict(study.STUDIES))
+    analyses = {
+        "mu-0.1": {"time": "420.5", "steady_time": 420.5, "phi": 30.123456,
+                   "phi_err": 0.3, "phi_w_bin": 10.0, "phi_w_hopper": 12.0, "K": 0.98,
+                   "sigma_n_bin_max": 7357.04, "sigma_n_peak": 8000.0, "z_peak": 0.94,
+                   "shear_band": {"width_dp": 12.5}, "snapshots": {}},
+        "mu-0.2": RuntimeError("./Allrun failed"),
+        "vout-0.01": {"time": "920.5", "snapshots": {"10": {"error": "no table"}}},
+    }
+    return result_rows(plan, analyses)
+
+
+def test_result_rows():
+    rows = _rows()
+    assert [r["study"] for r in rows] == ["mu", "mu", "transient"]
+    assert rows[0]["phi"] == "30.12" and rows[0]["shear_band_width_dp"] == "12.5"
+    assert rows[0]["sigma_n_bin_max"] == "7357" and rows[0]["mesh"] == "coarse"
+    assert rows[1]["note"] == "failed: ./Allrun failed" and rows[1]["phi"] == ""
+    assert rows[2]["note"] == "no table"
+
+
+def test_results_csv_is_written_atomically(tmp_path, monkeypatch):
+    path = tmp_path / "results.csv"
+    write_results_csv(_rows(), path)
+    text = path.read_text()
+    got = list(csv.DictReader(text.splitlines()))
+    assert [r["value"] for r in got] == ["0.1", "0.2", "10"]
+    assert tuple(got[0]) == study.COLUMNS
+    # a write that dies before the rename (a kill, a full disk) leaves the old file
+
+    def die(src, dst):
+        raise OSError("killed")
+
+    monkeypatch.setattr(sweep.os, "replace", die)
+    with pytest.raises(OSError):
+        write_results_csv(_rows()[:1], path)
+    assert path.read_text() == text
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.csv"]
+
+
+def test_write_atomic_never_shows_a_partial_file(tmp_path):
+    path = write_atomic(tmp_path / "a" / "b.json", "1" * 100000)
+    assert path.read_text() == "1" * 100000
+    write_atomic(path, b"2")
+    assert path.read_bytes() == b"2" and len(list(path.parent.iterdir())) == 1
+
+
+def test_profile_table_in_the_function_object_format(tmp_path):
+    base = tmp_path / "postProcessing" / "wallStress" / "440.5"
+    base.mkdir(parents=True)
+    head = "# x y z sigma_n tau_w mu_w area\n"
+    (base / "hopperWall.dat").write_text(head + "0.05 0 0.01 500 100 0.2 1e-5\n"
+                                         "0.1 0 0.5 2000 400 0.2 1e-5\n")
+    (base / "binWall.dat").write_text(head + "0.2 0 1.01 3000 900 0.3 4e-4\n")
+    out = write_profile_table(tmp_path, "440.5", tmp_path / "p" / "mu-0.1.dat",
+                              "study mu, value 0.1")
+    lines = out.read_text().splitlines()
+    assert lines[0] == "# study mu, value 0.1" and lines[2] == head.strip()
+    t = read_table(out)
+    assert list(t["z"]) == [0.01, 0.5, 1.01] and list(t["sigma_n"]) == [500, 2000, 3000]
+
+
+# --- the shear band width ----------------------------------------------------------
+
+R = 0.2
+#: the radii of the coarse mesh's cell centres at mid-bin [m]
+COARSE_R = np.array([0.01813, 0.04078, 0.06360, 0.08456, 0.10362, 0.12091, 0.13658,
+                     0.15077, 0.16362, 0.17525, 0.18578, 0.19531])
+
+
+def _expected_width(w, fraction=0.1):
+    """The definition, solved on the continuous profile w(r)."""
+    r0 = COARSE_R[0]
+
+    def d(r):
+        return 1 - w(r) / w(r0)
+
+    return R - brentq(lambda r: d(r) - fraction * d(R), r0, R, xtol=1e-14)
+
+
+@pytest.mark.parametrize("ell", [0.003, 0.006, 0.01])
+@pytest.mark.parametrize("slip", [0.0, 0.5])
+def test_shear_band_width_of_an_exponential_band(ell, slip):
+    """w = W (1 - a exp(-(R - r)/ell)): the width is ell ln 10 for the 10%
+    edge, on the coarse mesh's points as on a fine sampling."""
+    a = 1 - slip
+
+    def w(r):
+        return 0.004 * (1 - a * np.exp(-(R - r) / ell))
+
+    expected = _expected_width(w)
+    assert expected == pytest.approx(ell * math.log(10), rel=1e-6)
+    fine = np.linspace(0.0, R, 2001)[:-1]
+    for r in (COARSE_R, fine):
+        assert shear_band_width(r, w(r), R, w_wall=float(w(R))) == \
+            pytest.approx(expected, rel=1e-6)
+    # the wall value extrapolated when not given: close, on a fine sampling
+    assert shear_band_width(fine, w(fine), R) == pytest.approx(expected, rel=0.01)
+
+
+def test_shear_band_width_of_a_parabolic_band():
+    """Another shape: log-linear interpolation between the coarse points
+    (10-12 mm apart there) is within 2 mm of the definition."""
+    delta = 0.04
+
+    def w(r):
+        x = np.clip((R - r) / delta, 0, 1)
+        return 0.004 * (1 - 0.8 * (1 - x) ** 2)
+
+    expected = _expected_width(w)
+    assert expected == pytest.approx(delta * (1 - math.sqrt(0.1)), rel=1e-9)
+    got = shear_band_width(COARSE_R, w(COARSE_R), R, w_wall=float(w(R)))
+    assert abs(got - expected) < 0.002
+    fine = np.linspace(0, R, 4001)[:-1]
+    assert shear_band_width(fine, w(fine), R, w_wall=float(w(R))) == \
+        pytest.approx(expected, rel=1e-3)
+
+
+def test_shear_band_width_edge_cases():
+    r = COARSE_R
+    assert math.isnan(shear_band_width(r, np.full(r.size, 0.004), R, w_wall=0.004))
+    # the deficit never falls to 10%: the band fills the bin, no plug
+    assert math.isnan(shear_band_width(r, 0.004 * (1 - r / R * 0.5), R, w_wall=0.002))
+    with pytest.raises(ValueError):
+        shear_band_width([0.1], [0.004], R)

@@ -1,0 +1,92 @@
+"""The sweep runner killed mid-sweep (issue 9): granularfoam-study on a tiny
+study (2 cases of the coarse silo cut to 3 s) is SIGKILLed, with its solver,
+while the second case runs.  The rerun keeps the finished case as it is,
+resumes the other from its last complete write, and ends with the results of
+an uninterrupted run.  About a minute."""
+
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+from foamlib import FoamCase
+
+from granularfoam.runs import last_complete_time
+from granularfoam.sweep import Variant, case_state, run_variant
+
+#: 2 cases, the start-up stage to 1 s, the second stage to 3 s, all at dt = 0.1 s
+ARGS = ["mu", "--values", "mu=0.25,0.35", "--set", "startupEndTime=1",
+        "--control", "endTime=3", "--control", "deltaT=0.1",
+        "--control", "writeInterval=0.5", "-j", "1", "--interval", "1"]
+FIRST, SECOND = "mu-0.25_startupEndTime-1", "mu-0.35_startupEndTime-1"
+
+
+def _study(work, out, **kw):
+    cmd = [sys.executable, "-m", "granularfoam.study", *ARGS,
+           "--workdir", str(work), "--output", str(out)]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, **kw)
+
+
+def _files(case):
+    return {p.relative_to(case): (p.stat().st_ino, p.stat().st_mtime_ns)
+            for p in case.rglob("*") if p.is_file()}
+
+
+def test_killed_sweep_resumes_without_redoing_finished_cases(tmp_path):
+    work, out = tmp_path / "work", tmp_path / "out"
+    cases = work / "coarse"
+    proc = _study(work, out, start_new_session=True)
+    # kill the sweep and everything it started once the second case has
+    # written t = 1 (its second stage runs)
+    t0 = time.monotonic()
+    try:
+        while True:
+            assert proc.poll() is None, proc.stdout.read()
+            assert time.monotonic() - t0 < 600, "the sweep did not get there"
+            if (case_state(cases / FIRST) == "finished"
+                    and (cases / SECOND / "log.granularPimpleFoam.steady").is_file()
+                    and (cases / SECOND / "1.5").is_dir()):
+                break
+            time.sleep(0.2)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    time.sleep(0.5)
+    assert case_state(cases / SECOND) == "partial"
+    first = _files(cases / FIRST)
+    assert not (out / "results.csv").exists()
+
+    rerun = _study(work, out)
+    text, _ = rerun.communicate(timeout=600)
+    assert rerun.returncode == 0, text
+    assert f"  {FIRST}: finished before, kept" in text
+    assert f"  {SECOND}: resuming (restart from t = " in text
+    # the finished case: not one of its files rewritten (the analysis adds some)
+    now = _files(cases / FIRST)
+    assert [k for k, v in first.items() if now.get(k) != v] == []
+    # the resumed case: its interrupted stage's log is kept, it ends at 3 s
+    second = cases / SECOND
+    assert (second / "log.granularPimpleFoam.steady.1").is_file()
+    assert last_complete_time(second) == "3"
+    rows = list(csv.DictReader((out / "results.csv").read_text().splitlines()))
+    assert [(r["value"], r["case"], r["time"]) for r in rows] == \
+        [("0.25", FIRST, "3"), ("0.35", SECOND, "3")]
+    assert all(r["phi"] and r["sigma_n_peak"] for r in rows), rows
+    assert (out / "profiles" / "mu-0.35.dat").is_file()
+
+    # the resumed case ends as an uninterrupted run of it
+    ref = run_variant(Variant(SECOND, parameters={"mu": 0.35, "startupEndTime": 1.0},
+                              control={"endTime": 3, "deltaT": 0.1,
+                                       "writeInterval": 0.5}),
+                      tmp_path / "uninterrupted", say=lambda t: None)
+    for field in ("U", "p", "theta"):
+        a = np.asarray(FoamCase(second)["3"][field].internal_field, dtype=float)
+        b = np.asarray(FoamCase(ref)["3"][field].internal_field, dtype=float)
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max(), field
