@@ -1,0 +1,232 @@
+"""The benchmark (granularfoam.benchmark, scripts/benchmark): log parsing, the
+per-step cost, the ratios and projections, the table, the JSON, the last line,
+the command line, and the Newtonian pimpleFoam case it builds from a
+granularPimpleFoam state (a tiny run of a few steps on the coarse silo)."""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import re
+import subprocess
+
+import numpy as np
+import pytest
+from foamlib import FoamCase, FoamFile
+
+from conftest import REPO
+from granularfoam import benchmark as bm
+from granularfoam.case import setup_silo_case
+
+LAST_LINE = re.compile(r"^overhead_ratio (\S+) speedup_to_steady (\S+) "
+                       r"parallel_speedup_2 (\S+)$")
+
+HEAD = """\
+Build  : OPENFOAM=1912 patch=200626
+Exec   : granularPimpleFoam
+trapFpe: Floating point exception trapping enabled (FOAM_SIGFPE).
+Create time
+
+Starting time loop
+
+"""
+STEP = """\
+Courant Number mean: 0.01 max: {co}
+Time = {t}
+
+PIMPLE: iteration 1
+DILUPBiCGStab:  Solving for Ux, Initial residual = 0.1, Final residual = 1e-3, No Iterations 2
+DILUPBiCGStab:  Solving for Uy, Initial residual = 0.1, Final residual = 1e-3, No Iterations 1
+GAMG:  Solving for p_rgh, Initial residual = 0.1, Final residual = 1e-3, No Iterations 5
+DILUPBiCGStab:  Solving for theta, Initial residual = 0.1, Final residual = 1e-3, No Iterations 1
+ExecutionTime = {et} s  ClockTime = {ct} s
+
+"""
+
+
+def _log(times, ets, cts, co=0.5, tail=""):
+    return HEAD + "".join(STEP.format(co=co, t=t, et=e, ct=c)
+                          for t, e, c in zip(times, ets, cts)) + tail
+
+
+def test_parse_log_steps_courant_iterations_and_end():
+    text = _log([0.1, 0.2, 0.3], [0.3, 0.5, 0.8], [0, 1, 1], co=0.25,
+                tail="granularWallStress wallStress: steady state reached at t = 0.3; "
+                     "writing and ending the run\nEnd\n")
+    s = bm.parse_log(text)
+    assert [st.time for st in s.steps] == [0.1, 0.2, 0.3]
+    assert s.courant_max == 0.25 and s.steady_time == 0.3 and s.ended
+    assert s.error is None                      # the trapFpe banner is not an error
+    assert s.dt == 0.1                          # 0.3 - 0.2, to the printed precision
+    assert s.wall == 1.0 and s.cpu == 0.8       # ClockTime, or ExecutionTime if larger
+    assert bm.iterations_per_step(s, 1) == {"U": 3.0, "p_rgh": 5.0, "theta": 1.0}
+
+
+def test_parse_log_incomplete_step_and_errors():
+    text = _log([0.5, 1.0], [1.0, 2.5], [1, 3]) + "Time = 1.5\n\nPIMPLE: iteration 1\n"
+    s = bm.parse_log(text + "\n--> FOAM FATAL ERROR: \ntheta = 198 exceeds thetaMax = 100 "
+                     "at time 1.5\n    (runaway shear heating).\n\n    From function x\n")
+    assert len(s.steps) == 2 and s.time == 1.0 and not s.ended
+    assert s.wall == 3.0 and s.cpu == 2.5
+    assert s.error.startswith("theta = 198 exceeds thetaMax = 100")
+    fpe = "#0  Foam::error::printStack(Foam::Ostream&)\n#1  Foam::sigFpe::sigHandler(int)\n"
+    assert bm.fatal_reason(HEAD + fpe) == "floating point exception (SIGFPE)"
+    assert bm.fatal_reason(HEAD) is None
+    assert bm.read_log("/nonexistent/log").steps == ()
+
+
+def test_seconds_per_step_leaves_out_the_start():
+    steps = [bm.Step(0.1 * (i + 1), e, 0) for i, e in enumerate([0.9, 1.1, 1.3, 1.6])]
+    assert bm.seconds_per_step(steps, 1) == pytest.approx((1.6 - 0.9) / 3)
+    assert bm.seconds_per_step(steps, 2) == pytest.approx((1.6 - 1.1) / 2)
+    assert math.isnan(bm.seconds_per_step(steps, 4))
+    with pytest.raises(ValueError):
+        bm.seconds_per_step(steps, 0)
+
+
+def _rec(status, t, wall, steady=None):
+    return bm.RunRecord(name="r", mesh="coarse", method="m", ranks=1, status=status,
+                        time_reached=t, steady_time=steady, wall=wall)
+
+
+def test_ratio_and_wall_to_target():
+    assert bm.ratio(3.0, 2.0) == 1.5
+    for a, b in ((1.0, 0.0), (None, 1.0), (1.0, math.nan), (math.inf, 1.0)):
+        assert math.isnan(bm.ratio(a, b))
+    assert bm.wall_to(_rec("steady", 420.0, 50.0, 420.0), 440.5) == (50.0, "measured")
+    assert bm.wall_to(_rec("ended", 1.0, 2.0), 1.0) == (2.0, "measured")
+    # stopped at a quarter of the target: 4 times its wall time, projected
+    assert bm.wall_to(_rec("budget", 110.0, 600.0), 440.0) == (2400.0, "projected")
+    assert bm.wall_to(_rec("diverged", 4.4, 3.0), 440.0) == (pytest.approx(300.0),
+                                                             "projected")
+    assert bm.wall_to(_rec("ended", 1000.0, 100.0), 500.0) == (50.0, "projected")
+    assert bm.wall_to(_rec("diverged", None, 0.0), 440.0)[1] == "none"
+    assert bm.wall_to(_rec("budget", 10.0, 5.0), None)[1] == "none"
+    rec = _rec("steady", 10.0, 1.0, 10.0)
+    rec.dt, rec.courant_max = 0.5, 1.52
+    assert bm.baseline_dt(rec) == pytest.approx(0.5 * 0.5 / 1.52, rel=1e-3)
+
+
+def test_last_line_format():
+    line = bm.last_line(1.234567, 12.5, math.nan)
+    assert line == "overhead_ratio 1.23 speedup_to_steady 12.5 parallel_speedup_2 nan"
+    m = LAST_LINE.match(line)
+    assert m and all(isinstance(float(v), float) for v in m.groups())
+    assert LAST_LINE.match(bm.last_line(None, None, None))
+
+
+def _result():
+    runs = {
+        "coarse/default-np1": {**bm.RunRecord("default", "coarse", "default", 1, "steady",
+                                              440.5, 440.5, 120.0, dt=0.5).to_json()},
+        "coarse/baseline-np1": {**bm.RunRecord("baseline", "coarse", "baseline", 1,
+                                               "diverged", 4.4, None, 6.0, dt=0.165,
+                                               reason="theta = 198 exceeds thetaMax")
+                                .to_json()},
+        "coarse/default-np2": {**bm.RunRecord("default", "coarse", "default", 2, "steady",
+                                              440.5, 440.5, 70.0).to_json()},
+    }
+    cost = {"solver": "x", "seconds_per_step": 0.12, "steps": 30, "skip": 5,
+            "iterations": {"U": 60.0, "p_rgh": 40.0}, "error": None, "case": "c"}
+    return {
+        "mesh": "coarse", "quick": False, "runs": runs,
+        "machine": {"cpus": 2, "cpu_model": "cpu", "load_average": [0.1, 0.1, 0.1]},
+        "overhead": {"value": 1.2, "state_time": 440.5, "dt": 0.5, "steps": 30, "skip": 5,
+                     "outer_correctors": 20, "nu_mean": 95.0, "cells": 1200,
+                     "granular": cost, "newtonian": {**cost, "seconds_per_step": 0.1}},
+        "speedup": {"value": 500.0, "kind": "lower_bound_diverged", "target_time": 440.5,
+                    "baseline_wall_to_target": 600.0, "profile_difference": None},
+        "parallel": {"value": 120 / 70, "kind": "measured", "wall_1": 120.0,
+                     "wall_2": 70.0, "profile_difference": 7e-9, "same_profile": True},
+        "scaling": [{"mesh": "coarse", "cells": 1200, "seconds_per_step": 0.12,
+                     "microseconds_per_cell_step": 100.0,
+                     "steady": {"status": "steady", "steady_time": 440.5, "wall": 120.0}},
+                    {"mesh": "fine", "cells": 24000, "seconds_per_step": 2.4,
+                     "microseconds_per_cell_step": 100.0, "steady": None}],
+    }
+
+
+def test_table_and_summary():
+    result = _result()
+    s = bm.summary(result)
+    assert (s["overhead_ratio"], s["speedup_to_steady"]) == (1.2, 500.0)
+    assert s["speedup_kind"] == "lower_bound_diverged"
+    table = bm.format_table(result)
+    assert "overhead_ratio = 1.2" in table
+    assert "speedup_to_steady = 500   [LOWER BOUND: the baseline diverged" in table
+    assert "parallel_speedup_2 = 1.71   [measured]" in table
+    assert "theta = 198 exceeds thetaMax" in table
+    assert re.search(r"fine\s+24000\s+2\.4\s+100\s+-\s+-", table)
+    # a result with every part skipped still formats
+    empty = bm.format_table({"mesh": "standard", "machine": {}})
+    assert empty.count("skipped") == 4
+    assert "PROJECTED" in bm._kind_note("projected_budget")
+    assert bm._kind_note("quick_measured").startswith("QUICK")
+
+
+def test_json_is_written_atomically_and_strict(tmp_path):
+    path = tmp_path / "out" / "benchmark.json"
+    bm.write_json_atomic(path, bm._clean({"a": math.nan, "b": [1.0, math.inf],
+                                         "p": tmp_path, "s": frozenset({"x"})}))
+    data = json.loads(path.read_text())     # strict JSON: no NaN
+    assert data == {"a": None, "b": [1.0, None], "p": str(tmp_path), "s": ["x"]}
+    assert [p.name for p in path.parent.iterdir()] == ["benchmark.json"]
+
+
+def test_command_line_options():
+    p = bm.build_parser()
+    s = bm.settings_from_args(p.parse_args([]))
+    assert (s.mesh, str(s.workdir), s.quick) == ("standard", "results/benchmark", False)
+    assert (s.steps, s.skip_steps, s.baseline_budget, s.steady_budget) == (30, 5, 600.0,
+                                                                          None)
+    assert s.scaling_meshes == ("coarse", "standard", "fine") and s.fine_steady
+    s = bm.settings_from_args(p.parse_args(
+        ["--mesh", "coarse", "--quick", "--skip", "parallel,scaling", "--skip", "overhead",
+         "--baseline-budget", "0", "--no-fine-steady"]))
+    assert s.skip == {"parallel", "scaling", "overhead"} and s.baseline_budget is None
+    assert (s.steps, s.skip_steps, s.scaling_meshes) == (6, 2, ("coarse",))
+    with pytest.raises(SystemExit):
+        p.parse_args(["--skip", "everything"])
+    with pytest.raises(ValueError):
+        bm.settings_from_args(p.parse_args(["--steps", "3", "--skip-steps", "3"]))
+    out = subprocess.run([str(REPO / "scripts" / "benchmark"), "--help"],
+                         capture_output=True, text=True, check=True).stdout
+    assert "--quick" in out and "overhead_ratio X speedup_to_steady Y" in out
+
+
+@pytest.mark.filterwarnings("ignore:mesh resolution")
+def test_newtonian_case_from_a_granular_state(tmp_path):
+    """A granular state after 2 steps; the restart and the pimpleFoam case made
+    from it run 3 steps each, without writing; nu is the state's mean."""
+    src = setup_silo_case(tmp_path / "silo", "coarse",
+                          control={"endTime": 0.2, "deltaT": 0.1, "writeInterval": 0.2})
+    subprocess.run(["granularPimpleFoam"], cwd=src, capture_output=True, check=True)
+    assert (src / "0.2" / "nu").is_file()
+    reporter = bm.Reporter(io.StringIO())
+    g = bm.restart_case(src, "0.2", tmp_path / "g", dt=0.1, steps=3)
+    assert bm.fixed_outer_correctors(g) == int(
+        FoamFile(src / "system" / "fvSolution")["PIMPLE"]["nOuterCorrectors"])
+    nu = bm.mean_viscosity(g, "0.2")
+    # independently: the formula from theta, volume-weighted
+    theta = np.asarray(FoamCase(g)["0.2"]["theta"].internal_field, dtype=float)
+    vol = np.asarray(FoamCase(g)["0.2"]["V"].internal_field, dtype=float)
+    theta, vol = np.broadcast_arrays(theta, vol)
+    assert nu == pytest.approx(np.sum(0.003**2 * np.exp(10 / theta) * vol) / vol.sum(),
+                               rel=1e-6)
+    n = bm.newtonian_case(g, "0.2", tmp_path / "n", nu)
+    assert b"object      p;" in (n / "0.2" / "p").read_bytes()[:2000]
+    assert "p_rgh" not in (n / "system" / "fvSolution").read_text()
+    assert FoamFile(n / "system" / "controlDict")["application"] == "pimpleFoam"
+    assert "functions" not in FoamFile(n / "system" / "controlDict")
+    for case, solver in ((g, "granularPimpleFoam"), (n, "pimpleFoam")):
+        code, log = bm.run_solver_case(case, solver, reporter)
+        s = bm.read_log(log)
+        assert code == 0 and s.ended and s.error is None, log.read_text()[-2000:]
+        assert [st.time for st in s.steps] == pytest.approx([0.3, 0.4, 0.5])
+        assert not (case / "0.5").exists()                  # nothing written
+        assert bm.seconds_per_step(s.steps, 1) > 0
+    text = (n / "log.pimpleFoam").read_text()
+    assert "Selecting incompressible transport model Newtonian" in text
+    assert "Solving for p," in text          # the walls' navierSlip loaded (via libs)
+    assert bm.cell_count(n) == 1200
