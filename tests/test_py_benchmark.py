@@ -230,3 +230,28 @@ def test_newtonian_case_from_a_granular_state(tmp_path):
     assert "Selecting incompressible transport model Newtonian" in text
     assert "Solving for p," in text          # the walls' navierSlip loaded (via libs)
     assert bm.cell_count(n) == 1200
+
+
+def test_parts_give_nan_when_the_default_method_is_not_steady(tmp_path, monkeypatch):
+    """A tutorial run that diverged: no baseline and no 2-rank run are started,
+    the numbers are nan with the reason, and the last line still parses."""
+    bench = bm.Benchmark(bm.Settings(mesh="coarse", workdir=tmp_path),
+                         bm.Reporter(io.StringIO()))
+    calls = []
+
+    def diverged(mesh, ranks=1):
+        calls.append(ranks)
+        return bm.RunRecord("default", mesh, "default", ranks, "diverged", 194.0, None,
+                            300.0, dt=0.5, courant_max=2.0,
+                            reason="theta = 198 exceeds thetaMax = 100")
+
+    monkeypatch.setattr(bench, "tutorial_run", diverged)
+    monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: pytest.fail("baseline run"))
+    sp, pa = bench.speedup(), bench.parallel()
+    assert calls == [1, 1]
+    assert math.isnan(sp["value"]) and "theta = 198" in sp["note"]
+    assert math.isnan(pa["value"]) and "no 2-rank run" in pa["note"]
+    s = bm.summary(bench.result)
+    line = bm.last_line(s["overhead_ratio"], s["speedup_to_steady"], s["parallel_speedup_2"])
+    assert line == "overhead_ratio nan speedup_to_steady nan parallel_speedup_2 nan"
+    assert json.loads((tmp_path / "benchmark.json").read_text())["speedup"]["value"] is None

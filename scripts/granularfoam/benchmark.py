@@ -47,7 +47,7 @@ import time as _time
 import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence, TextIO
+from typing import Any, Callable, Sequence, TextIO
 
 import numpy as np
 from foamlib import FoamCase, FoamFile
@@ -914,9 +914,16 @@ class Benchmark:
         """Part 3: the tutorial's method on 1 and 2 ranks."""
         self.r.say(f"[parallel_speedup_2] {self.s.mesh} mesh")
         one = self.tutorial_run(self.s.mesh, 1)
-        two = self.tutorial_run(self.s.mesh, PARALLEL_RANKS)
         target = one.steady_time if one.status == "steady" else (
             one.time_reached if self.s.quick and one.status == "ended" else None)
+        if target is None:                # nothing to compare a 2-rank run with
+            out = {"value": math.nan, "kind": "none", "status_1": one.status,
+                   "note": f"the 1-rank run did not reach a steady state "
+                           f"({one.status}: {one.reason}); no 2-rank run"}
+            self.result["parallel"] = out
+            self.save()
+            return out
+        two = self.tutorial_run(self.s.mesh, PARALLEL_RANKS)
         w1, _ = wall_to(one, target)
         w2, kind = wall_to(two, target)
         diff = None
@@ -927,9 +934,6 @@ class Benchmark:
                "status_1": one.status, "status_2": two.status,
                "profile_difference": diff,
                "same_profile": None if diff is None else diff <= PROFILE_TOLERANCE}
-        if target is None:
-            out["note"] = (f"the 1-rank run did not reach a steady state "
-                           f"({one.status}: {one.reason})")
         self.result["parallel"] = out
         self.save()
         return out
