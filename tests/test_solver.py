@@ -125,13 +125,18 @@ SHEAR = ShearLayer(H=0.05, V=0.5, p0=0.005, theta_w=0.5, dp=0.01, kPrime=1.0,
                    mu=0.3, eta0=1.0, thetaStar=1.0, nuMax=1e4)
 
 
-def test_plane_shear_against_bvp(tmp_path):
+@pytest.mark.parametrize("linearised", [False, True],
+                         ids=["explicit-heating", "linearised-heating"])
+def test_plane_shear_against_bvp(tmp_path, linearised):
     """Steady plane shear: U and theta within 1% of scipy's solve_bvp of the
-    same 1-D equations."""
+    same 1-D equations, with the shear heating explicit or Newton-linearised
+    in theta (the linearisation changes the iteration, not the solution)."""
     case = _shear_case(tmp_path)
     with FoamFile(case / "system" / "controlDict") as cd:
         cd["endTime"] = 400
         cd["writeInterval"] = 400
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        tp["linearisedHeating"] = linearised
     foam("granularPimpleFoam", case)
     U = _field(case, "400", "U")
     theta = _field(case, "400", "theta")
@@ -184,6 +189,22 @@ def test_non_positive_parameter_is_fatal(tmp_path, keyword, dictpath, value):
     assert proc.returncode != 0
     assert "FOAM FATAL IO ERROR" in proc.stdout
     assert f"Keyword {keyword} must be > 0" in proc.stdout
+    assert "transportProperties" in proc.stdout
+    assert "Time = " not in proc.stdout.split("FOAM FATAL")[0]
+
+
+def test_linearised_heating_needs_the_granular_model(tmp_path):
+    """linearisedHeating with another viscosity model is a FatalIOError naming
+    the keyword and the file, not a silently explicit heating."""
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        tp["transportModel"] = "Newtonian"
+        tp["nu"] = FoamFile.Dimensioned(1.0, FoamFile.DimensionSet(length=2, time=-1), "nu")
+        tp["linearisedHeating"] = True
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout
+    assert "linearisedHeating needs transportModel granularTemperature" in proc.stdout
     assert "transportProperties" in proc.stdout
     assert "Time = " not in proc.stdout.split("FOAM FATAL")[0]
 

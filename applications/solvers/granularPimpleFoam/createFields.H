@@ -97,6 +97,33 @@ if (!solveTheta)
     Info<< "solveTheta false: theta is frozen at its initial field" << nl;
 }
 
+// Shear heating nu(theta)|gd|^2 in the theta equation: explicit (default), or
+// Newton-linearised in theta ("linearisedHeating yes"), using
+// dnu/dtheta = -nu thetaStar/theta^2 of the granularTemperature model (zero
+// where nu sits at nuMax).  The linearised form makes the heating's fall with
+// theta implicit (docs/numerics.md, Finding 11).
+const bool linearisedHeating =
+    granularDict.lookupOrDefault<bool>("linearisedHeating", false);
+dimensionedScalar heatingThetaStar("thetaStar", sqr(dimVelocity), 0);
+dimensionedScalar heatingNuMax("nuMax", dimViscosity, GREAT);
+if (linearisedHeating)
+{
+    const word model(granularDict.get<word>("transportModel"));
+    if (model != "granularTemperature")
+    {
+        FatalIOErrorInFunction(granularDict)
+            << "linearisedHeating needs transportModel granularTemperature,"
+            << " not " << model << nl << "    in dictionary "
+            << granularDict.name() << exit(FatalIOError);
+    }
+    const dictionary& coeffs = granularDict.subDict(model + "Coeffs");
+    heatingThetaStar =
+        granular::readPositive("thetaStar", sqr(dimVelocity), coeffs);
+    heatingNuMax =
+        granular::readPositiveOrDefault("nuMax", dimViscosity, GREAT, coeffs);
+    Info<< "Shear heating Newton-linearised in theta" << nl;
+}
+
 // Diffusivity of theta, dp^2 k' [m2/s]
 const dimensionedScalar thetaDiffusivity("thetaDiffusivity", sqr(dp)*kPrime);
 

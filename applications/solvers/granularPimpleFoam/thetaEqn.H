@@ -11,16 +11,31 @@
     gammaDot = Foam::sqrt(2.0)*mag(symm(fvc::grad(U)));
 
     const volScalarField nu(laminarTransport.nu());
+    const volScalarField heating(nu*sqr(gammaDot));
 
     fvScalarMatrix thetaEqn
     (
         1.5*(fvm::ddt(theta) + fvm::div(phi, theta) - fvm::Sp(fvc::div(phi), theta))
       - fvm::laplacian(thetaDiffusivity, theta)
      ==
-        nu*sqr(gammaDot)
       - fvm::Sp(mu*max(p, dimensionedScalar(p.dimensions(), Zero))*gammaDot/theta, theta)
       + fvOptions(theta)
     );
+
+    if (linearisedHeating)
+    {
+        // S(theta) ~ S(theta_k) + S'(theta_k)(theta - theta_k), with
+        // S' = -S thetaStar/theta^2 <= 0 (0 where nu is capped at nuMax)
+        const volScalarField dHeating
+        (
+            pos(heatingNuMax - nu)*heating*heatingThetaStar/sqr(theta)
+        );
+        thetaEqn += fvm::Sp(dHeating, theta) - heating - dHeating*theta;
+    }
+    else
+    {
+        thetaEqn -= heating;
+    }
 
     thetaEqn.relax();
     fvOptions.constrain(thetaEqn);
