@@ -255,3 +255,25 @@ def test_parts_give_nan_when_the_default_method_is_not_steady(tmp_path, monkeypa
     line = bm.last_line(s["overhead_ratio"], s["speedup_to_steady"], s["parallel_speedup_2"])
     assert line == "overhead_ratio nan speedup_to_steady nan parallel_speedup_2 nan"
     assert json.loads((tmp_path / "benchmark.json").read_text())["speedup"]["value"] is None
+
+
+def test_a_baseline_steady_at_another_profile_is_a_lower_bound(tmp_path, monkeypatch):
+    """The baseline's criterion met with a profile 50% off: not the steady
+    state; its time is projected and the kind says it is a lower bound."""
+    bench = bm.Benchmark(bm.Settings(mesh="coarse", workdir=tmp_path),
+                         bm.Reporter(io.StringIO()))
+    ref = bm.RunRecord("default", "coarse", "default", 1, "steady", 440.5, 440.5, 300.0,
+                       dt=0.5, courant_max=1.5, case="coarse/default-np1")
+    base = bm.RunRecord("baseline", "coarse", "baseline", 1, "steady", 40.0, 40.0, 4.0,
+                        case="coarse/baseline-np1")
+    monkeypatch.setattr(bench, "tutorial_run", lambda mesh, ranks=1: ref)
+    monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: base)
+    monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.5)
+    sp = bench.speedup()
+    assert sp["baseline_dt"] == pytest.approx(0.1667)
+    assert sp["kind"] == "lower_bound_wrong_profile" and sp["same_profile"] is False
+    assert sp["baseline_wall_to_target"] == pytest.approx(4.0 * 440.5 / 40.0)
+    assert sp["value"] == pytest.approx(4.0 * 440.5 / 40.0 / 300.0)
+    monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.002)
+    sp = bench.speedup()
+    assert sp["kind"] == "measured" and sp["value"] == pytest.approx(4.0 / 300.0)

@@ -45,7 +45,7 @@ import subprocess
 import sys
 import time as _time
 import warnings
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Sequence, TextIO
 
@@ -889,14 +889,22 @@ class Benchmark:
                             self.workdir / self.s.mesh / "default-np1", dt, self.r,
                             self.s.baseline_budget, end_time=self._end_time())
         self.runs[f"{self.s.mesh}/baseline-np1"] = base
-        base_wall, kind = wall_to(base, target)
-        default_wall, _ = wall_to(ref, target)
-        value = ratio(base_wall, default_wall)
         diff = None
         if base.status in ("steady", "ended") and ref.status in ("steady", "ended"):
             diff = _profile_difference(self.workdir / base.case, self.workdir / ref.case)
+        wrong = (base.status == "steady" and not self.s.quick
+                 and (diff is None or diff > PROFILE_TOLERANCE))
+        if wrong:
+            # its criterion was met by another profile: it has not reached the
+            # steady state of the default method, like a run that diverged
+            base_wall, kind = wall_to(replace(base, status="diverged"), target)
+        else:
+            base_wall, kind = wall_to(base, target)
+        default_wall, _ = wall_to(ref, target)
+        value = ratio(base_wall, default_wall)
         if kind == "projected":
-            kind = ("lower_bound_diverged" if base.status in ("diverged", "failed")
+            kind = ("lower_bound_wrong_profile" if wrong
+                    else "lower_bound_diverged" if base.status in ("diverged", "failed")
                     else "projected_budget")
         out.update(value=value, kind=kind, baseline_wall_to_target=base_wall,
                    default_wall=default_wall, profile_difference=diff,
@@ -1079,6 +1087,9 @@ _KIND_NOTE = {
                         "time to steady = wall per simulated second x the default's steady time",
     "lower_bound_diverged": "LOWER BOUND: the baseline diverged (never reaches the steady "
                             "state); projected from its wall per simulated second",
+    "lower_bound_wrong_profile": "LOWER BOUND: the baseline met the steady criterion with a "
+                                 "profile more than 1% off (not the steady state); projected "
+                                 "from its wall per simulated second",
     "projected": "PROJECTED from wall per simulated second",
     "none": "not measured",
 }
@@ -1147,8 +1158,10 @@ def format_table(result: dict[str, Any]) -> str:
                              f"{_f(r.get('steady_time'), 'g'):>9} {_f(r['wall'], '.1f'):>9}"
                              + (f"   {r['reason']}" if r.get("reason") else ""))
         if sp.get("baseline_wall_to_target") is not None:
+            measured = (sp.get("kind") or "").removeprefix("quick_") == "measured"
             lines.append(f"   baseline wall to t = {_f(sp.get('target_time'), 'g')} s: "
-                         f"{_f(sp.get('baseline_wall_to_target'), '.1f')} s")
+                         f"{_f(sp.get('baseline_wall_to_target'), '.1f')} s"
+                         + ("" if measured else " (projected)"))
         if sp.get("profile_difference") is not None:
             ok = "within" if sp.get("same_profile") else "NOT within"
             lines.append(f"   steady profiles differ by {100 * sp['profile_difference']:.3f}% "
