@@ -38,7 +38,7 @@ STUDIES: dict[str, list[Variant]] = {
     "path": [
         Variant("theta0-2.0", parameters={"theta0": 2.0}),
         Variant("ramp-40s", parameters={"rampTime": 40.0}),
-        Variant("startup-dt-0.05", parameters={"startupDeltaT": 0.05}),
+        Variant("startup-dt-0.1", parameters={"startupDeltaT": 0.1}),
     ],
     "bounds": [
         Variant("thetaMin-x0.5", transport={"thetaMin": 0.05}),
