@@ -88,8 +88,8 @@ def test_values_are_parsed_deduplicated_and_scaled():
 def test_plan_runs_each_distinct_case_once():
     plan = make_plan(parse_studies())
     names = [v.name for v in plan.variants]
-    assert len(names) == len(set(names)) == 17
-    assert len(plan.items) == 6 + 7 + 4 + 5 + 3
+    assert len(names) == len(set(names)) == 18
+    assert len(plan.items) == 6 + 7 + 4 + 5 + 4
     by = {(it.study, it.value): it.case for it in plan.items}
     # Table 1 is one case: mu = 0.3, lambda/dp = 1, vout = 5 cm/s
     assert by["mu", 0.3] == by["slip", 1] == by["vout", 5] == "reference"
@@ -97,8 +97,8 @@ def test_plan_runs_each_distinct_case_once():
     # the transient is the vout = 1 cm/s run (the tutorial ramps over 20 s)
     assert {by["transient", t] for t in (10, 20, 40, 80, 400)} == {by["vout", 1]}
     assert by["shearband", 10] == by["slip", 0.1] == "slipRatio-0.1"
-    assert plan.variant("thetaStar-5_slipRatio-0.1").parameters == \
-        {"thetaStar": 5.0, "slipRatio": 0.1}
+    assert plan.variant("thetaStar-20_slipRatio-0.1").parameters == \
+        {"thetaStar": 20.0, "slipRatio": 0.1}
     assert plan.variant("vout-0.01").control == {}          # 10 s writes hit them all
     assert names[0] == "vout-0.01"                           # the slowest first
 
@@ -263,6 +263,7 @@ def test_a_case_locked_by_another_process_is_waited_for(tmp_path):
 
 def _rows():
     plan = study.Plan([PlanItem("mu", 0.1, "mu-0.1"), PlanItem("mu", 0.2, "mu-0.2"),
+                       PlanItem("mu", 0.6, "mu-0.6"),
                        PlanItem("transient", 10, "vout-0.01", 10.0)], [], "coarse",
                       dict(study.STUDIES))
     analyses = {
@@ -271,6 +272,9 @@ def _rows():
                    "sigma_n_bin_max": 7357.04, "sigma_n_peak": 8000.0, "z_peak": 0.94,
                    "shear_band": {"width_dp": 12.5}, "snapshots": {}},
         "mu-0.2": RuntimeError("./Allrun failed"),
+        "mu-0.6": {"time": "380.5", "steady_time": 380.5, "phi": 89.0, "phi_err": 99.8,
+                   "phi_w_bin": 33.6, "phi_w_hopper": 34.3, "at_bound": ["phi"],
+                   "snapshots": {}},
         "vout-0.01": {"time": "920.5", "snapshots": {"10": {"error": "no table"}}},
     }
     return result_rows(plan, analyses)
@@ -278,11 +282,21 @@ def _rows():
 
 def test_result_rows():
     rows = _rows()
-    assert [r["study"] for r in rows] == ["mu", "mu", "transient"]
+    assert [r["study"] for r in rows] == ["mu", "mu", "mu", "transient"]
     assert rows[0]["phi"] == "30.12" and rows[0]["shear_band_width_dp"] == "12.5"
     assert rows[0]["sigma_n_bin_max"] == "7357" and rows[0]["mesh"] == "coarse"
+    assert rows[0]["note"] == ""
     assert rows[1]["note"] == "failed: ./Allrun failed" and rows[1]["phi"] == ""
-    assert rows[2]["note"] == "no table"
+    assert rows[2]["phi"] == "89" and rows[2]["note"] == "phi at the fit's bound"
+    assert rows[3]["note"] == "no table"
+
+
+def test_fitted_angles_on_the_search_box_are_flagged():
+    ok = {"phi": 28.6, "phi_w_bin": 18.2, "phi_w_hopper": 19.2}
+    assert study.fit_at_bound(ok) == []
+    assert study.fit_at_bound({**ok, "phi": 89.0}) == ["phi"]
+    assert study.fit_at_bound({**ok, "phi_w_bin": 1e-3}) == ["phi_w_bin"]
+    assert study.fit_at_bound({**ok, "phi_w_hopper": 0.9999 * 28.6}) == ["phi_w_hopper"]
 
 
 def test_results_csv_is_written_atomically(tmp_path, monkeypatch):
@@ -290,7 +304,7 @@ def test_results_csv_is_written_atomically(tmp_path, monkeypatch):
     write_results_csv(_rows(), path)
     text = path.read_text()
     got = list(csv.DictReader(text.splitlines()))
-    assert [r["value"] for r in got] == ["0.1", "0.2", "10"]
+    assert [r["value"] for r in got] == ["0.1", "0.2", "0.6", "10"]
     assert tuple(got[0]) == study.COLUMNS
     # a write that dies before the rename (a kill, a full disk) leaves the old file
 

@@ -8,9 +8,11 @@ Every run is the silo tutorial with Table 1, except the swept parameter:
   inflow follows;
 - ``transient``: vout ramped from 0 to 1 cm/s over 20 s from rest; the wall
   stress at t = 10, 20, 40, 80, 400 s (Fig. 12);
-- ``shearband``: thetaStar 5, 10, 20 at lambda/dp = 0.1 (Fig. 4); the shear
-  band width is measured in every steady run, so its dependence on
-  lambda/dp comes from the ``slip`` study.
+- ``shearband``: thetaStar 10, 15, 20, 30 at lambda/dp = 0.1 (Fig. 4); the
+  shear band width is measured in every steady run, so its dependence on
+  lambda/dp comes from the ``slip`` study.  (thetaStar = 5 fails on the
+  coarse mesh, at dt = 0.5 s and 0.1 s alike: theta runs away at the outlet
+  edge at t = 153 s.)
 
 Command line::
 
@@ -65,7 +67,7 @@ from .sweep import Variant, case_state, run_variants, write_atomic
 #: The shear band edge: where the velocity deficit is this fraction of the wall's
 BAND_FRACTION = 0.1
 ANALYSIS_FILE = "study-analysis.json"
-ANALYSIS_VERSION = 1
+ANALYSIS_VERSION = 2
 MESH_CELLS = {"coarse": 1200, "standard": 6000}
 
 
@@ -102,7 +104,7 @@ STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("transient", "time", "s", "time t [s]", (10, 20, 40, 80, 400),
           fixed={"vout": 0.01, "rampTime": 20.0}),
     Study("shearband", "thetaStar", "m2/s2", r"$\theta^*$ [m$^2$/s$^2$]",
-          (5, 10, 20), fixed={"slipRatio": 0.1}),
+          (10, 15, 20, 30), fixed={"slipRatio": 0.1}),
 )}
 #: Time steps of the tutorial's stages are multiples of this [s]: snapshot times must be
 TIME_QUANTUM = 0.5
@@ -235,7 +237,7 @@ def check_control(control: Mapping[str, Any]) -> None:
 
 
 def case_name(parameters: Mapping[str, Any]) -> str:
-    """'reference' for Table 1, else e.g. 'slipRatio-0.1_thetaStar-5'."""
+    """'reference' for Table 1, else e.g. 'thetaStar-20_slipRatio-0.1'."""
     if not parameters:
         return "reference"
     order = list(PARAMETERS)
@@ -419,12 +421,28 @@ def profile_summary(profile: WallProfile, geometry: SiloGeometry, rho: float,
         out.update({k: fit[k] for k in ("phi", "phi_err", "phi_w_bin", "phi_w_bin_err",
                                         "phi_w_hopper", "phi_w_hopper_err",
                                         "rms_bin", "rms_hopper")})
+        out["at_bound"] = fit_at_bound(fit)
     except (ValueError, RuntimeError) as e:
         out["fit_error"] = str(e)
     try:
         out["K_fit"] = fit_profile(profile, geometry, rho, g, K=None).janssen.K
     except (ValueError, RuntimeError) as e:
         out["K_fit_error"] = str(e)
+    return out
+
+
+def fit_at_bound(fit: Mapping[str, float], tol: float = 1e-3) -> list[str]:
+    """The fitted angles that ended on a bound of the fits' search box
+    (fits.fit_janssen: 1e-3 < phi_w < 89 deg; fits.fit_walker: 1 < phi < 89 deg,
+    1e-4 < phi_w/phi < 0.9999): not determined by the profile."""
+    out = []
+    if not 1 + tol < fit["phi"] < 89 - tol:
+        out.append("phi")
+    if not 1e-3 * (1 + tol) < fit["phi_w_bin"] < 89 - tol:
+        out.append("phi_w_bin")
+    f = fit["phi_w_hopper"] / fit["phi"]
+    if not 1e-4 * (1 + tol) < f < 0.9999 - tol:
+        out.append("phi_w_hopper")
     return out
 
 
@@ -494,8 +512,9 @@ def analyse_case(case: str | Path, snapshots: Iterable[float] = (),
 
 COLUMNS = ("study", "value", "unit", "case", "mesh", "time", "steady_time",
            "phi", "phi_err", "phi_w_bin", "phi_w_bin_err", "phi_w_hopper",
-           "phi_w_hopper_err", "K", "K_fit", "sigma_n_bin_max", "sigma_n_peak",
-           "z_peak", "shear_band_width_dp", "force_residual", "cells_at_bounds", "note")
+           "phi_w_hopper_err", "rms_bin", "rms_hopper", "K", "K_fit",
+           "sigma_n_bin_max", "sigma_n_peak", "z_peak", "shear_band_width_dp",
+           "force_residual", "cells_at_bounds", "note")
 
 
 def _fmt(value: Any, digits: int = 4) -> str:
@@ -546,9 +565,15 @@ def result_rows(plan: Plan, analyses: Mapping[str, dict[str, Any] | BaseExceptio
         row["K_fit"] = _fmt(src.get("K_fit"), 3)
         for k in ("sigma_n_bin_max", "sigma_n_peak"):
             row[k] = _fmt(src.get(k), 5)
+        for k in ("rms_bin", "rms_hopper"):
+            row[k] = _fmt(src.get(k), 3)
         row["z_peak"] = _fmt(src.get("z_peak"), 4)
+        notes = [row["note"]] if row["note"] else []
         if "fit_error" in src:
-            row["note"] = (row["note"] + "; " if row["note"] else "") + "fit failed"
+            notes.append("fit failed")
+        if src.get("at_bound"):
+            notes.append(" ".join(src["at_bound"]) + " at the fit's bound")
+        row["note"] = "; ".join(notes)
         rows.append(row)
     return rows
 
@@ -592,16 +617,21 @@ def plot_angles(xs: Sequence[float], rows: Sequence[Mapping[str, float]],
                 label: str, title: str, log_axis: bool = False,
                 tan_vs_mu: bool = False) -> Figure:
     """Fitted phi, phi_w bin and phi_w hopper [deg] vs a parameter (Figs. 7, 9,
-    11); with tan_vs_mu a second panel: tan(phi) and tan(phi_w) vs mu."""
+    11); with tan_vs_mu a second panel: tan(phi) and tan(phi_w) vs mu.
+    Angles on a bound of the fit (rows' "at_bound") are left out."""
     fig = Figure(figsize=(8.4 if tan_vs_mu else 4.8, 4.2), layout="constrained")
     axes = fig.subplots(1, 2 if tan_vs_mu else 1, squeeze=False)[0]
     ax = axes[0]
+    def fitted(key):
+        return [(v, r) for v, r in zip(xs, rows)
+                if r.get(key) is not None and key not in r.get("at_bound", ())]
+
     for key, mk, name in (("phi", "o", r"$\phi$"), ("phi_w_bin", "s", r"$\phi_w$ bin"),
                           ("phi_w_hopper", "^", r"$\phi_w$ hopper")):
-        x = [v for v, r in zip(xs, rows) if r.get(key) is not None]
-        y = [r[key] for r in rows if r.get(key) is not None]
-        e = [r.get(key + "_err") or 0 for r in rows if r.get(key) is not None]
-        ax.errorbar(x, y, yerr=e, marker=mk, ms=5, mfc="none", capsize=2, label=name)
+        pts = fitted(key)
+        ax.errorbar([v for v, _ in pts], [r[key] for _, r in pts],
+                    yerr=[r.get(key + "_err") or 0 for _, r in pts], marker=mk, ms=5,
+                    mfc="none", capsize=2, label=name)
     ax.set_xlabel(label)
     ax.set_ylabel("fitted angle [deg]")
     if log_axis:
@@ -615,9 +645,9 @@ def plot_angles(xs: Sequence[float], rows: Sequence[Mapping[str, float]],
         for key, mk, name in (("phi", "o", r"tan $\phi$"),
                               ("phi_w_bin", "s", r"tan $\phi_w$ bin"),
                               ("phi_w_hopper", "^", r"tan $\phi_w$ hopper")):
-            x = [v for v, r in zip(xs, rows) if r.get(key) is not None]
-            y = [math.tan(math.radians(r[key])) for r in rows if r.get(key) is not None]
-            ax.plot(x, y, marker=mk, mfc="none", label=name)
+            pts = fitted(key)
+            ax.plot([v for v, _ in pts], [math.tan(math.radians(r[key])) for _, r in pts],
+                    marker=mk, mfc="none", label=name)
         m = np.linspace(0, max(mu.max(), 0.1) * 1.05, 50)
         ax.plot(m, m, "k:", lw=0.8, label=r"tan = $\mu$")
         ax.set_xlabel(label)
@@ -739,7 +769,9 @@ def write_outputs(plan: Plan, workdir: Path, analyses: Mapping[str, Any],
                 if "time" in snap:
                     p = read_wall_profile(case(it.case), snap["time"])
                     curves.append((f"t = {it.value:g} s", p.z, p.sigma_n))
-            fig = plot_profiles(curves, None, parameter="vout 0 -> 1 cm/s in 20 s",
+            cp = read_case_parameters(case(items[0].case))
+            ramp = f"vout 0 -> {100 * cp['vout']:g} cm/s in {cp['rampTime']:g} s"
+            fig = plot_profiles(curves, None, parameter=ramp,
                                 hopper_height=zt,
                                 title=f"Fig. 12: start-up, wall normal stress, {mesh}")
             fig.axes[0].set_ylim(0, 1.5 * zt)
@@ -750,7 +782,8 @@ def write_outputs(plan: Plan, workdir: Path, analyses: Mapping[str, Any],
         curves = []
         for it in items:
             p = read_wall_profile(case(it.case), ok[it.case]["time"])
-            curves.append((f"{it.value:g}", p.z, p.sigma_n))
+            keep = p.z < geo.free_surface_height - TOP_CORNER
+            curves.append((f"{it.value:g}", p.z[keep], p.sigma_n[keep]))
         if s.figures:
             stress, angles = (f"{f}-{s.name}" for f in s.figures)
             prefix = f"Fig. {int(s.figures[0][3:])}: ", f"Fig. {int(s.figures[1][3:])}: "
@@ -758,7 +791,8 @@ def write_outputs(plan: Plan, workdir: Path, analyses: Mapping[str, Any],
             stress = angles = f"sweep-{s.name}"
             prefix = "", ""
         fig = plot_profiles(curves, None, parameter=s.label, hopper_height=zt,
-                            title=prefix[0] + f"wall normal stress vs {s.name}, {mesh}")
+                            title=prefix[0] + f"wall normal stress vs {s.name}, {mesh}"
+                            + "\n(the top-corner face left out)")
         written.append(_save(fig, output / f"{stress}-stress.png"))
         fig = plot_angles([it.value for it in items], [ok[it.case] for it in items],
                           s.label, prefix[1] + f"fitted angles vs {s.name} (K = 1), {mesh}",
@@ -772,6 +806,8 @@ def write_outputs(plan: Plan, workdir: Path, analyses: Mapping[str, Any],
                       and "shear_band" in ok[it.case]]
         dp = float(read_case_parameters(case(sb_items[0].case if sb_items else
                                              next(iter(ok))))["dp"])
+        sb_items.sort(key=lambda it: it.value)
+        slip_items.sort(key=lambda it: it.value)
         shown_slip = [it for it in slip_items if it.value in (0.1, 1, 10)] or slip_items
         fig = plot_shear_band(
             [(f"{it.value:g}", ok[it.case]["shear_band"]) for it in sb_items],
