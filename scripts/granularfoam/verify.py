@@ -64,6 +64,35 @@ def profile_difference(case: Path, reference: Path) -> float:
     return float(np.abs(s - ref.sigma_n[keep]).max() / np.abs(ref.sigma_n[keep]).max())
 
 
+#: Windows left out of the mesh comparison, as distances [m] along z: the
+#: outlet edge (plug velocity against a slip wall) and the bin-hopper
+#: transition, where the wall's kink concentrates the switch stress.  Both are
+#: singular points whose face values grow under refinement; the transition
+#: window is reported separately, not hidden.
+OUTLET_EDGE = 0.05
+TRANSITION = 0.05
+
+
+def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
+    """Profile of ``coarser`` against ``finer`` (interpolated to the coarser
+    mesh's face heights), as fractions of the finer mesh's max sigma_n:
+    ``max`` away from the outlet edge, the transition and the top corner,
+    ``max_transition`` within TRANSITION of the transition, ``median`` over
+    all faces but the top corner."""
+    a = read_wall_profile(coarser)
+    ref = read_wall_profile(finer)
+    g = case_geometry(finer)
+    z_t = g.hopper_height
+    top = a.z < g.free_surface_height - TOP_CORNER
+    d = np.abs(a.sigma_n - np.interp(a.z, ref.z, ref.sigma_n)) / np.abs(ref.sigma_n).max()
+    near_t = np.abs(a.z - z_t) < TRANSITION
+    away = top & (a.z > OUTLET_EDGE) & ~near_t
+    return {"max": float(d[away].max()),
+            "z_of_max": float(a.z[away][np.argmax(d[away])]),
+            "max_transition": float(d[top & near_t].max()),
+            "median": float(np.median(d[top]))}
+
+
 def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
            np_ranks: int = 1) -> dict[str, Any]:
     """Run the reference and the variants of ``studies``; compare profiles."""
@@ -85,27 +114,41 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
             "steady_time": checks.steady_time(case),
             "max_difference": profile_difference(case, ref),
         }
+    if "mesh" in studies:
+        # mesh convergence: standard against fine, coarse against standard
+        by_name = dict(zip((v.name for v in variants), cases))
+        result["mesh_convergence"] = {
+            "standard_vs_fine": mesh_difference(by_name["mesh-standard"],
+                                                by_name["mesh-fine"]),
+            "coarse_vs_standard": mesh_difference(ref, by_name["mesh-standard"]),
+        }
     (workdir / "verify.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"\n{'variant':<20} {'mesh':<9} {'steady t [s]':>12} {'max diff':>10}")
     for name, r in result.items():
-        if name == "reference":
+        if name in ("reference", "mesh_convergence"):
             continue
         print(f"{name:<20} {r['mesh']:<9} {r['steady_time']:>12} "
               f"{100 * r['max_difference']:>9.3f}%")
+    for pair, m in result.get("mesh_convergence", {}).items():
+        print(f"{pair}: max {100 * m['max']:.2f}% at z = {m['z_of_max']:.3f} m "
+              f"(outside the outlet edge z < {OUTLET_EDGE} m and the transition "
+              f"+-{TRANSITION} m), at the transition {100 * m['max_transition']:.2f}%, "
+              f"median {100 * m['median']:.2f}%")
     return result
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="granularfoam-verify", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--study", choices=[*STUDIES, "all"], default="all")
+    ap.add_argument("--study", choices=[*STUDIES, "all"], nargs="+", default=["all"],
+                    help="one or more of %(choices)s (default all)")
     ap.add_argument("--workdir", type=Path, default=Path("results") / "verify")
     ap.add_argument("-j", "--jobs", type=int, default=2,
                     help="variants run at once (default %(default)s)")
     ap.add_argument("-np", type=int, default=1, dest="np_ranks",
                     help="MPI ranks per run (default %(default)s)")
     args = ap.parse_args(argv)
-    studies = list(STUDIES) if args.study == "all" else [args.study]
+    studies = list(STUDIES) if "all" in args.study else list(dict.fromkeys(args.study))
     verify(studies, args.workdir, args.jobs, args.np_ranks)
     return 0
 

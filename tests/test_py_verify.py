@@ -1,0 +1,62 @@
+"""granularfoam.verify's mesh comparison, on synthetic wall profiles.
+
+The finer profile is a smooth function; the coarser one equals it except for
+known errors placed at the outlet edge, at the transition and away from both.
+mesh_difference must report each where the documented definition puts it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granularfoam import verify
+from granularfoam.geometry import SiloGeometry
+from granularfoam.results import WallProfile
+
+G = SiloGeometry()   # transition at z = 1, free surface at z = 2.5
+
+
+def _profile(z: np.ndarray, sigma: np.ndarray) -> WallProfile:
+    n = z.size
+    zeros = np.zeros(n)
+    return WallProfile(x=zeros + 0.2, y=zeros, z=z, sigma_n=sigma, tau_w=zeros,
+                       mu_w=zeros, area=zeros + 1.0, patch=np.array(["binWall"] * n))
+
+
+def smooth(z: np.ndarray) -> np.ndarray:
+    return 1000.0 + 2000.0 * np.sin(np.pi * z / 2.5)     # max 3000 Pa
+
+
+@pytest.fixture
+def profiles(monkeypatch):
+    z_fine = (np.arange(400) + 0.5) * 2.5 / 400
+    z_coarse = (np.arange(100) + 0.5) * 2.5 / 100
+    coarse = smooth(z_coarse)
+    i_edge = 0                                    # z = 0.0125: outlet edge
+    i_trans = int(np.argmin(abs(z_coarse - 1.0)))  # at the transition
+    i_away = int(np.argmin(abs(z_coarse - 1.6)))   # in the bin
+    coarse[i_edge] += 600.0      # 20% of max: must not count in "max"
+    coarse[i_trans] += 150.0     # 5%: reported as max_transition
+    coarse[i_away] += 30.0       # 1%: the max away from the singular points
+    coarse[-1] += 900.0          # top-corner face: left out of everything
+    table = {"coarse": _profile(z_coarse, coarse),
+             "fine": _profile(z_fine, smooth(z_fine))}
+    monkeypatch.setattr(verify, "read_wall_profile", lambda case: table[Path(case).name])
+    monkeypatch.setattr(verify, "case_geometry", lambda case: G)
+    return z_coarse[i_away]
+
+
+def test_mesh_difference_separates_the_singular_points(profiles):
+    m = verify.mesh_difference(Path("coarse"), Path("fine"))
+    assert m["max"] == pytest.approx(0.01, abs=1e-4)
+    assert m["z_of_max"] == pytest.approx(profiles)
+    assert m["max_transition"] == pytest.approx(0.05, abs=1e-4)
+    assert m["median"] < 1e-4          # elsewhere the profiles agree
+
+
+def test_mesh_difference_of_a_profile_with_itself_is_zero(profiles):
+    m = verify.mesh_difference(Path("fine"), Path("fine"))
+    assert m["max"] == 0 and m["max_transition"] == 0 and m["median"] == 0
