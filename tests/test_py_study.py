@@ -37,8 +37,7 @@ from granularfoam.sweep import (Variant, case_state, resume_case, run_variant,
     ({"values": ["slip=nan"]}, "--values slip: 'nan' is not a finite number"),
     ({"values": ["mu=-0.1"]}, "--values mu: parameter 'mu' must be > 0"),
     ({"values": ["vout=-1"]}, "--values vout: parameter 'vout' must be >= 0"),
-    ({"values": ["transient=10,15.2"]}, "--values transient: time 15.2 s must be > 0 "
-                                        "and a multiple of 0.5 s"),
+    ({"values": ["transient=10,-5"]}, "--values transient: time -5 s must be > 0"),
     ({"values": ["friction=0.1"]}, "unknown study 'friction'"),
     ({"values": ["mu"]}, "--values 'mu': expected NAME=V1,V2,..."),
     ({"names": ["friction"]}, "unknown study 'friction'; studies: mu, slip, vout, "
@@ -88,8 +87,8 @@ def test_values_are_parsed_deduplicated_and_scaled():
 def test_plan_runs_each_distinct_case_once():
     plan = make_plan(parse_studies())
     names = [v.name for v in plan.variants]
-    assert len(names) == len(set(names)) == 18
-    assert len(plan.items) == 6 + 7 + 4 + 5 + 4
+    assert len(names) == len(set(names)) == 19
+    assert len(plan.items) == 6 + 7 + 4 + 5 + 5
     by = {(it.study, it.value): it.case for it in plan.items}
     # Table 1 is one case: mu = 0.3, lambda/dp = 1, vout = 5 cm/s
     assert by["mu", 0.3] == by["slip", 1] == by["vout", 5] == "reference"
@@ -104,12 +103,19 @@ def test_plan_runs_each_distinct_case_once():
 
 
 def test_plan_writes_the_snapshot_times_and_keeps_the_base_overrides():
-    plan = make_plan(parse_studies(["transient"], ["transient=15,40"]), mesh="standard",
-                     base={"theta0": 2.0}, control={"endTime": 100})
+    base = {"theta0": 2.0, "startupEndTime": 30.0, "startupDeltaT": 0.05}
+    plan = make_plan(parse_studies(["transient"], ["transient=15.3,40,45"]),
+                     mesh="standard", base=base, control={"endTime": 100, "deltaT": 5})
     (v,) = plan.variants
     assert v.mesh == "standard"
-    assert v.parameters == {"vout": 0.01, "theta0": 2.0}
-    assert v.control == {"endTime": 100, "writeInterval": 5.0}
+    assert v.parameters == {"vout": 0.01, **base}
+    assert v.control == {"endTime": 100, "deltaT": 5, "writeInterval": pytest.approx(0.1)}
+    # a snapshot that is not a time step of the run
+    with pytest.raises(StudyInputError, match=r"--values transient: time 42 s is not "
+                       r"a time step of the run \(steps of 0.05 s to t = 30 s, then "
+                       r"of 5 s\)"):
+        make_plan(parse_studies(["transient"], ["transient=42"]), base=base,
+                  control={"deltaT": 5})
 
 
 # --- resuming: fake finished and half-finished case folders -----------------------
@@ -219,9 +225,15 @@ def test_finished_case_is_kept_and_half_finished_one_resumed(tmp_path):
 
 
 def test_a_case_set_up_for_other_settings_is_not_reused(tmp_path):
-    _fake_case(tmp_path, Variant("c", parameters={"mu": 0.2}), "finished")
+    v = Variant("c", parameters={"mu": 0.2})
+    case = _fake_case(tmp_path, v, "finished")
     with pytest.raises(ValueError, match="was set up for other settings"):
         run_variant(Variant("c", parameters={"mu": 0.25}), tmp_path, say=lambda t: None)
+    # the same variant, set up from another version of the tutorial
+    spec = json.loads((case / sweep.SPEC_FILE).read_text())
+    (case / sweep.SPEC_FILE).write_text(json.dumps({**spec, "template": "0123"}))
+    with pytest.raises(ValueError, match="was set up for another version of the tutorial"):
+        run_variant(v, tmp_path, say=lambda t: None)
 
 
 def test_failed_allrun_is_an_error_and_the_case_stays_resumable(tmp_path):

@@ -8,11 +8,12 @@ Every run is the silo tutorial with Table 1, except the swept parameter:
   inflow follows;
 - ``transient``: vout ramped from 0 to 1 cm/s over 20 s from rest; the wall
   stress at t = 10, 20, 40, 80, 400 s (Fig. 12);
-- ``shearband``: thetaStar 10, 15, 20, 30 at lambda/dp = 0.1 (Fig. 4); the
-  shear band width is measured in every steady run, so its dependence on
-  lambda/dp comes from the ``slip`` study.  (thetaStar = 5 fails on the
-  coarse mesh, at dt = 0.5 s and 0.1 s alike: theta runs away at the outlet
-  edge at t = 153 s.)
+- ``shearband``: thetaStar 7.5, 10, 15, 20, 25 at lambda/dp = 0.1 (Fig. 4);
+  the shear band width is measured in every steady run, so its dependence
+  on lambda/dp comes from the ``slip`` study.  (On the coarse mesh
+  thetaStar = 5 fails, at dt = 0.5 s and 0.1 s alike: theta runs away at the
+  outlet edge at t = 153 s; thetaStar = 30 fails at t = 36 s at the free
+  surface.)
 
 Command line::
 
@@ -104,10 +105,10 @@ STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("transient", "time", "s", "time t [s]", (10, 20, 40, 80, 400),
           fixed={"vout": 0.01, "rampTime": 20.0}),
     Study("shearband", "thetaStar", "m2/s2", r"$\theta^*$ [m$^2$/s$^2$]",
-          (10, 15, 20, 30), fixed={"slipRatio": 0.1}),
+          (7.5, 10, 15, 20, 25), fixed={"slipRatio": 0.1}),
 )}
-#: Time steps of the tutorial's stages are multiples of this [s]: snapshot times must be
-TIME_QUANTUM = 0.5
+#: Snapshot times and write intervals are multiples of this [s]
+TIME_RESOLUTION = 1e-3
 
 
 @dataclass(frozen=True)
@@ -159,10 +160,8 @@ def parse_values(item: str, text: str, study: Study | None = None) -> tuple[floa
     if study is not None:
         for v in values:
             if study.name == "transient":
-                if v <= 0 or abs(v / TIME_QUANTUM - round(v / TIME_QUANTUM)) > 1e-9:
-                    raise StudyInputError(
-                        f"{item}: time {v:g} s must be > 0 and a multiple of "
-                        f"{TIME_QUANTUM:g} s (a time step of the run)")
+                if v <= 0:
+                    raise StudyInputError(f"{item}: time {v:g} s must be > 0")
             else:
                 try:
                     PARAMETERS[study.parameter].check(v * study.scale)
@@ -220,9 +219,22 @@ def _template_parameters() -> dict[str, Any]:
     return read_case_parameters(template_dir())
 
 
-def _template_write_interval() -> float:
-    ctrl = FoamFile(template_dir() / "system" / "controlDict")
-    return float(ctrl["writeInterval"])
+def _template_control(key: str) -> float:
+    return float(FoamFile(template_dir() / "system" / "controlDict")[key])
+
+
+def check_snapshot_time(t: float, parameters: Mapping[str, Any],
+                        control: Mapping[str, Any]) -> None:
+    """t must be a time step of the run: a multiple of startupDeltaT up to
+    startupEndTime (Allrun's start-up stage), then of deltaT."""
+    t_start = float(parameters["startupEndTime"])
+    dt0 = float(parameters["startupDeltaT"])
+    dt = float(control.get("deltaT", _template_control("deltaT")))
+    steps = t / dt0 if t <= t_start else (t - t_start) / dt
+    if abs(steps - round(steps)) > 1e-6:
+        raise StudyInputError(
+            f"--values transient: time {t:g} s is not a time step of the run "
+            f"(steps of {dt0:g} s to t = {t_start:g} s, then of {dt:g} s)")
 
 
 def check_control(control: Mapping[str, Any]) -> None:
@@ -262,8 +274,8 @@ def _differing(overrides: Mapping[str, Any], template: Mapping[str, Any]) -> dic
 
 
 def _gcd_interval(times: Iterable[float], base: float) -> float:
-    units = [round(t / TIME_QUANTUM) for t in (*times, base)]
-    return math.gcd(*units) * TIME_QUANTUM
+    units = [round(t / TIME_RESOLUTION) for t in (*times, base)]
+    return math.gcd(*units) * TIME_RESOLUTION
 
 
 def make_plan(studies: Mapping[str, Study], mesh: str = "coarse",
@@ -291,14 +303,15 @@ def make_plan(studies: Mapping[str, Study], mesh: str = "coarse",
             params[name] = p
             items.append(PlanItem(s.name, v, name, v if s.name == "transient" else None))
             if s.name == "transient":
+                check_snapshot_time(v, {**template, **base, **s.overrides(v)}, control)
                 snapshots.setdefault(name, set()).add(v)
-    interval = float(control.get("writeInterval", _template_write_interval()))
+    interval = float(control.get("writeInterval", _template_control("writeInterval")))
     variants = []
     for name, p in params.items():
         ctrl = dict(control)
         if name in snapshots:
             w = _gcd_interval(snapshots[name], interval)
-            if w != interval:
+            if not math.isclose(w, interval):
                 ctrl["writeInterval"] = w
         variants.append(Variant(name, mesh=mesh, parameters=p, control=ctrl))
     # the slowest first (a small vout takes the longest to become steady)
@@ -681,7 +694,8 @@ def plot_shear_band(profiles: Sequence[tuple[str, Mapping[str, Any]]],
         ax.set_xlabel(r"distance from the wall $(R - r)/d_p$")
         ax.set_ylabel(r"$w/w_c$ at mid-bin")
         ax.set_xlim(left=0)
-        ax.legend(title=legend, frameon=False, fontsize=8)
+        if items:
+            ax.legend(title=legend, frameon=False, fontsize=8)
         ax.grid(alpha=0.3)
 
     panel(axes[0, 0], profiles, r"$\theta^*$ ($\lambda/d_p$ = 0.1)")

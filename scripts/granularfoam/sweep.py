@@ -30,6 +30,7 @@ running two solvers in one case.
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import json
 import os
 import re
@@ -39,6 +40,7 @@ import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+from fnmatch import fnmatch
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence, TextIO
@@ -46,7 +48,7 @@ from typing import Any, Callable, Mapping, Sequence, TextIO
 from foamlib import FoamFile
 
 from . import checks
-from .case import (_copy_template, read_case_parameters, template_dir,
+from .case import (GENERATED, _copy_template, read_case_parameters, template_dir,
                    write_case_parameters, write_control, write_top_inflow)
 from .geometry import SiloGeometry
 from .run import LogMonitor, Progress, _duration
@@ -79,8 +81,26 @@ class Variant:
     control: dict[str, Any] = field(default_factory=dict)
 
     def spec(self) -> dict[str, Any]:
-        """What the case folder records (variant.json)."""
-        return json.loads(json.dumps(asdict(self)))
+        """What the case folder records (variant.json): the variant and the
+        tutorial it was set up from (:func:`template_fingerprint`)."""
+        return {**json.loads(json.dumps(asdict(self))),
+                "template": template_fingerprint()}
+
+
+def template_fingerprint(template: str | Path | None = None) -> str:
+    """sha256 of the silo tutorial's case files, those a set-up copies (not
+    its README, not what a run of it in place generates): a case set up from
+    another version of the tutorial is another case."""
+    template = Path(template) if template is not None else template_dir()
+    h = hashlib.sha256()
+    for path in sorted(p for p in template.rglob("*") if p.is_file()):
+        rel = path.relative_to(template)
+        top = rel.parts[0]
+        if (top.startswith("README") or any(fnmatch(top, g) for g in GENERATED)
+                or rel.parts[:2] == ("constant", "polyMesh") or "__pycache__" in rel.parts):
+            continue
+        h.update(rel.as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
 
 
 def write_atomic(path: str | Path, text: str | bytes) -> Path:
@@ -297,11 +317,14 @@ class CaseLock:
 def _check_spec(v: Variant, case: Path) -> None:
     spec = case / SPEC_FILE
     if spec.is_file():
-        old = json.loads(spec.read_text())
-        if old != v.spec():
+        old, new = json.loads(spec.read_text()), v.spec()
+        if old != new:
+            what = ("another version of the tutorial" if
+                    {**old, "template": None} == {**new, "template": None}
+                    else "other settings")
             raise ValueError(
-                f"{case} was set up for other settings ({json.dumps(old)}), not "
-                f"{json.dumps(v.spec())}: use another work folder or remove it")
+                f"{case} was set up for {what} ({json.dumps(old)}), not "
+                f"{json.dumps(new)}: use another work folder or remove it")
 
 
 def run_variant(v: Variant, workdir: str | Path, np_ranks: int = 1,
