@@ -17,13 +17,18 @@ import numpy as np
 from foamlib import FoamCase
 
 from granularfoam.runs import last_complete_time
-from granularfoam.sweep import Variant, case_state, run_variant
+from granularfoam.study import make_plan, parse_studies
+from granularfoam.sweep import case_state, run_variant
 
 #: 2 cases, the start-up stage to 1 s, the second stage to 3 s, all at dt = 0.1 s
 ARGS = ["mu", "--values", "mu=0.25,0.35", "--set", "startupEndTime=1",
-        "--control", "endTime=3", "--control", "deltaT=0.1",
-        "--control", "writeInterval=0.5", "-j", "1", "--interval", "1"]
-FIRST, SECOND = "mu-0.25_startupEndTime-1", "mu-0.35_startupEndTime-1"
+        "--set", "startupDeltaT=0.1", "--control", "endTime=3",
+        "--control", "deltaT=0.1", "--control", "writeInterval=0.5",
+        "-j", "1", "--interval", "1"]
+PLAN = make_plan(parse_studies(["mu"], ["mu=0.25,0.35"]),
+                 base={"startupEndTime": 1.0, "startupDeltaT": 0.1},
+                 control={"endTime": 3, "deltaT": 0.1, "writeInterval": 0.5})
+FIRST, SECOND = (v.name for v in PLAN.variants)
 
 
 def _study(work, out, **kw):
@@ -82,10 +87,8 @@ def test_killed_sweep_resumes_without_redoing_finished_cases(tmp_path):
     assert (out / "profiles" / "mu-0.35.dat").is_file()
 
     # the resumed case ends as an uninterrupted run of it
-    ref = run_variant(Variant(SECOND, parameters={"mu": 0.35, "startupEndTime": 1.0},
-                              control={"endTime": 3, "deltaT": 0.1,
-                                       "writeInterval": 0.5}),
-                      tmp_path / "uninterrupted", say=lambda t: None)
+    ref = run_variant(PLAN.variant(SECOND), tmp_path / "uninterrupted",
+                      say=lambda t: None)
     for field in ("U", "p", "theta"):
         a = np.asarray(FoamCase(second)["3"][field].internal_field, dtype=float)
         b = np.asarray(FoamCase(ref)["3"][field].internal_field, dtype=float)
