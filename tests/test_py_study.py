@@ -87,8 +87,8 @@ def test_values_are_parsed_deduplicated_and_scaled():
 def test_plan_runs_each_distinct_case_once():
     plan = make_plan(parse_studies())
     names = [v.name for v in plan.variants]
-    assert len(names) == len(set(names)) == 19
-    assert len(plan.items) == 6 + 7 + 4 + 5 + 5
+    assert len(names) == len(set(names)) == 21
+    assert len(plan.items) == 6 + 7 + 4 + 5 + 7
     by = {(it.study, it.value): it.case for it in plan.items}
     # Table 1 is one case: mu = 0.3, lambda/dp = 1, vout = 5 cm/s
     assert by["mu", 0.3] == by["slip", 1] == by["vout", 5] == "reference"
@@ -234,6 +234,10 @@ def test_a_case_set_up_for_other_settings_is_not_reused(tmp_path):
     (case / sweep.SPEC_FILE).write_text(json.dumps({**spec, "template": "0123"}))
     with pytest.raises(ValueError, match="was set up for another version of the tutorial"):
         run_variant(v, tmp_path, say=lambda t: None)
+    # a folder recorded before the fingerprint was (no "template") is accepted
+    spec.pop("template")
+    (case / sweep.SPEC_FILE).write_text(json.dumps(spec))
+    assert run_variant(v, tmp_path, say=lambda t: None) == case
 
 
 def test_failed_allrun_is_an_error_and_the_case_stays_resumable(tmp_path):

@@ -8,12 +8,9 @@ Every run is the silo tutorial with Table 1, except the swept parameter:
   inflow follows;
 - ``transient``: vout ramped from 0 to 1 cm/s over 20 s from rest; the wall
   stress at t = 10, 20, 40, 80, 400 s (Fig. 12);
-- ``shearband``: thetaStar 7.5, 10, 15, 20, 25 at lambda/dp = 0.1 (Fig. 4);
-  the shear band width is measured in every steady run, so its dependence
-  on lambda/dp comes from the ``slip`` study.  (On the coarse mesh
-  thetaStar = 5 fails, at dt = 0.5 s and 0.1 s alike: theta runs away at the
-  outlet edge at t = 153 s; thetaStar = 30 fails at t = 36 s at the free
-  surface.)
+- ``shearband``: thetaStar 5 ... 30 at lambda/dp = 0.1 (Fig. 4); the shear
+  band width is measured in every steady run, so its dependence on
+  lambda/dp comes from the ``slip`` study.
 
 Command line::
 
@@ -105,7 +102,7 @@ STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("transient", "time", "s", "time t [s]", (10, 20, 40, 80, 400),
           fixed={"vout": 0.01, "rampTime": 20.0}),
     Study("shearband", "thetaStar", "m2/s2", r"$\theta^*$ [m$^2$/s$^2$]",
-          (7.5, 10, 15, 20, 25), fixed={"slipRatio": 0.1}),
+          (5, 7.5, 10, 15, 20, 25, 30), fixed={"slipRatio": 0.1}),
 )}
 #: Snapshot times and write intervals are multiples of this [s]
 TIME_RESOLUTION = 1e-3

@@ -318,6 +318,8 @@ def _check_spec(v: Variant, case: Path) -> None:
     spec = case / SPEC_FILE
     if spec.is_file():
         old, new = json.loads(spec.read_text()), v.spec()
+        if "template" not in old:             # recorded before the fingerprint was
+            new.pop("template")
         if old != new:
             what = ("another version of the tutorial" if
                     {**old, "template": None} == {**new, "template": None}
