@@ -56,6 +56,7 @@ from .case import _copy_template, read_case_parameters, setup_silo_case, templat
 from .geometry import PRESETS
 from .run import LogMonitor, Progress, _duration, _env
 from .runs import last_complete_time
+from .sweep import write_atomic
 
 SOLVER = "granularPimpleFoam"
 NEWTONIAN_SOLVER = "pimpleFoam"
@@ -783,21 +784,9 @@ def machine_info() -> dict[str, Any]:
 
 
 def write_json_atomic(path: str | Path, data: Any) -> Path:
-    """Write JSON through a temporary file in the same folder and a rename:
-    a reader sees the old file or the new one, never a part."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
-        with open(tmp, "w") as f:
-            f.write(json.dumps(data, indent=2, default=_json_default) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
+    """Write JSON atomically (granularfoam.sweep.write_atomic): a reader sees
+    the old file or the new one, never a part."""
+    return write_atomic(path, json.dumps(data, indent=2, default=_json_default) + "\n")
 
 
 def _json_default(o: Any) -> Any:
