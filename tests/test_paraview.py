@@ -4,7 +4,7 @@ the results step (granularfoam-results) on a short run of the silo tutorial.
 The case: the silo tutorial on the coarse mesh with theta frozen
 (solveTheta false, theta0 = 2, so nu ~ 1.3e-3 m2/s), vout ramped over 1 s,
 15 fixed steps of 0.1 s.  That is the start of a discharge, not the paper's
-steady state (the start-up is unsolved: docs/numerics.md); it has every field
+steady state (kept short: the rendering is what is tested); it has every field
 the tools use (U, theta, nu, p, wallNormalStress) and the wall-stress tables.
 """
 
