@@ -105,7 +105,7 @@ if (!solveTheta)
 const bool linearisedHeating =
     granularDict.lookupOrDefault<bool>("linearisedHeating", false);
 dimensionedScalar heatingThetaStar("thetaStar", sqr(dimVelocity), 0);
-dimensionedScalar heatingNuMax("nuMax", dimViscosity, GREAT);
+dimensionedScalar heatingNuMax("nuMax", dimViscosity, Zero);
 if (linearisedHeating)
 {
     const word model(granularDict.get<word>("transportModel"));
@@ -119,8 +119,7 @@ if (linearisedHeating)
     const dictionary& coeffs = granularDict.subDict(model + "Coeffs");
     heatingThetaStar =
         granular::readPositive("thetaStar", sqr(dimVelocity), coeffs);
-    heatingNuMax =
-        granular::readPositiveOrDefault("nuMax", dimViscosity, GREAT, coeffs);
+    heatingNuMax = granular::readPositive("nuMax", dimViscosity, coeffs);
     Info<< "Shear heating Newton-linearised in theta" << nl;
 }
 
