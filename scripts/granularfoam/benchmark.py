@@ -1084,6 +1084,13 @@ _KIND_NOTE = {
 }
 
 
+def _note_and_value(lines: list[str], name: str, part: dict[str, Any]) -> None:
+    """A part's closing lines of the table: its note, then "name = value [kind]"."""
+    if part.get("note"):
+        lines.append(f"   {part['note']}")
+    lines.append(f"   {name} = {_f(part.get('value'))}   [{_kind_note(part.get('kind'))}]")
+
+
 def _kind_note(kind: str | None) -> str:
     if not kind:
         return "not measured"
@@ -1155,9 +1162,7 @@ def format_table(result: dict[str, Any]) -> str:
             ok = "within" if sp.get("same_profile") else "NOT within"
             lines.append(f"   steady profiles differ by {100 * sp['profile_difference']:.3f}% "
                          f"({ok} {100 * PROFILE_TOLERANCE:g}%)")
-        if sp.get("note"):
-            lines.append(f"   {sp['note']}")
-        lines.append(f"   speedup_to_steady = {_f(sp.get('value'))}   [{_kind_note(sp.get('kind'))}]")
+        _note_and_value(lines, "speedup_to_steady", sp)
     else:
         lines.append("   skipped")
 
@@ -1172,9 +1177,7 @@ def format_table(result: dict[str, Any]) -> str:
                          f"wall {_f(pa.get(key), '.1f'):>8} s")
         if pa.get("profile_difference") is not None:
             lines.append(f"   profiles 2 ranks vs 1 differ by {100 * pa['profile_difference']:.2g}%")
-        if pa.get("note"):
-            lines.append(f"   {pa['note']}")
-        lines.append(f"   parallel_speedup_2 = {_f(pa.get('value'))}   [{_kind_note(pa.get('kind'))}]")
+        _note_and_value(lines, "parallel_speedup_2", pa)
     else:
         lines.append("   skipped")
 
