@@ -99,13 +99,14 @@ if (!solveTheta)
 
 // Shear heating nu(theta)|gd|^2 in the theta equation: explicit (default), or
 // Newton-linearised in theta ("linearisedHeating yes"), using
-// dnu/dtheta = -nu thetaStar/theta^2 of the granularTemperature model (zero
-// where nu sits at nuMax).  The linearised form makes the heating's fall with
-// theta implicit (docs/numerics.md, Finding 11).
+// dnu/dtheta = -nu thetaStar/theta^2 of the granularTemperature model's
+// exponential, also where nu sits at its cap nuMax.  The linearised form makes
+// the heating's fall with theta implicit (docs/numerics.md, Findings 11, 15);
+// its terms cancel when the outer loop has converged, so the steady state is
+// that of the explicit form.
 const bool linearisedHeating =
     granularDict.lookupOrDefault<bool>("linearisedHeating", false);
 dimensionedScalar heatingThetaStar("thetaStar", sqr(dimVelocity), 0);
-dimensionedScalar heatingNuMax("nuMax", dimViscosity, Zero);
 if (linearisedHeating)
 {
     const word model(granularDict.get<word>("transportModel"));
@@ -119,7 +120,6 @@ if (linearisedHeating)
     const dictionary& coeffs = granularDict.subDict(model + "Coeffs");
     heatingThetaStar =
         granular::readPositive("thetaStar", sqr(dimVelocity), coeffs);
-    heatingNuMax = granular::readPositive("nuMax", dimViscosity, coeffs);
     Info<< "Shear heating Newton-linearised in theta" << nl;
 }
 

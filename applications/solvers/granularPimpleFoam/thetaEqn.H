@@ -25,10 +25,15 @@
     if (linearisedHeating)
     {
         // S(theta) ~ S(theta_k) + S'(theta_k)(theta - theta_k), with
-        // S' = -S thetaStar/theta^2 <= 0 (0 where nu is capped at nuMax)
+        // S' = -S thetaStar/theta^2 <= 0, the derivative of the uncapped
+        // exponential also where nu sits at nuMax: with the cap's zero
+        // derivative, a cell leaving the cap got the whole of nuMax |gd|^2
+        // explicitly and theta jumped past thetaMax in one solve
+        // (docs/numerics.md, Finding 15).  At convergence theta = theta_k and
+        // the two terms cancel.
         const volScalarField dHeating
         (
-            pos(heatingNuMax - nu)*heating*heatingThetaStar/sqr(theta)
+            heating*heatingThetaStar/sqr(theta)
         );
         thetaEqn += fvm::Sp(dHeating, theta) - heating - dHeating*theta;
     }
