@@ -60,3 +60,23 @@ def test_mesh_difference_separates_the_singular_points(profiles):
 def test_mesh_difference_of_a_profile_with_itself_is_zero(profiles):
     m = verify.mesh_difference(Path("fine"), Path("fine"))
     assert m["max"] == 0 and m["max_transition"] == 0 and m["median"] == 0
+
+
+def test_a_variant_that_is_not_steady_is_reported_and_fails(profiles, monkeypatch,
+                                                             tmp_path, capsys):
+    """A run that ends by endTime, not by the steady criterion, is named in
+    the table and in verify.json, and the command's exit status is 1."""
+    monkeypatch.setattr(verify, "run_variants", lambda variants, workdir, jobs, np_ranks:
+                        {v.name: Path("coarse" if v.name == "reference" else v.name)
+                         for v in variants})
+    monkeypatch.setattr(verify.checks, "steady_time",
+                        lambda case: None if Path(case).name == "fine" else 442.0)
+    monkeypatch.setattr(verify.checks, "bounds_report", lambda case: {})
+    monkeypatch.setitem(verify.STUDIES, "path", [])
+    result = verify.verify(["path"], tmp_path)
+    assert result["not_steady"] == []
+    monkeypatch.setitem(verify.STUDIES, "path", [verify.Variant("fine")])
+    status = verify.main(["--study", "path", "--workdir", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert status == 1
+    assert "not steady" in out and "ended without the steady state" in out

@@ -122,18 +122,25 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
                                                 by_name["mesh-fine"]),
             "coarse_vs_standard": mesh_difference(ref, by_name["mesh-standard"]),
         }
+    result["not_steady"] = [name for name, r in [("reference", result["reference"]),
+                                                 *((v.name, result[v.name]) for v in variants)]
+                            if r["steady_time"] is None]
     (workdir / "verify.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"\n{'variant':<20} {'mesh':<9} {'steady t [s]':>12} {'max diff':>10}")
     for name, r in result.items():
-        if name in ("reference", "mesh_convergence"):
+        if name in ("reference", "mesh_convergence", "not_steady"):
             continue
-        print(f"{name:<20} {r['mesh']:<9} {r['steady_time']:>12} "
+        steady = "not steady" if r["steady_time"] is None else r["steady_time"]
+        print(f"{name:<20} {r['mesh']:<9} {steady:>12} "
               f"{100 * r['max_difference']:>9.3f}%")
     for pair, m in result.get("mesh_convergence", {}).items():
         print(f"{pair}: max {100 * m['max']:.2f}% at z = {m['z_of_max']:.3f} m "
               f"(outside the outlet edge z < {OUTLET_EDGE} m and the transition "
               f"+-{TRANSITION} m), at the transition {100 * m['max_transition']:.2f}%, "
               f"median {100 * m['median']:.2f}%")
+    if result["not_steady"]:
+        print("granularfoam-verify: ended without the steady state (by endTime): "
+              + ", ".join(result["not_steady"]) + "; their differences are not final")
     return result
 
 
@@ -149,8 +156,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="MPI ranks per run (default %(default)s)")
     args = ap.parse_args(argv)
     studies = list(STUDIES) if "all" in args.study else list(dict.fromkeys(args.study))
-    verify(studies, args.workdir, args.jobs, args.np_ranks)
-    return 0
+    result = verify(studies, args.workdir, args.jobs, args.np_ranks)
+    return 1 if result["not_steady"] else 0
 
 
 if __name__ == "__main__":
