@@ -204,3 +204,25 @@ def test_cli(tmp_path):
     assert ok.returncode == 0, ok.stdout + ok.stderr
     assert "1200 cells" in ok.stdout and "dp" in ok.stdout
     assert "under-resolved" in ok.stderr
+
+
+def test_transition_grading_shrinks_the_axial_cells_toward_the_transition(tmp_path):
+    """transition_grading = height of the end cells / height of the cells at
+    the transition, in the bin and in the hopper, on the wall and the axis."""
+    res = MeshResolution(6, 20, 10, wall_grading=2.0, transition_grading=3.0)
+    g = SiloGeometry()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        make_silo_mesh(tmp_path / "c", g, res)
+    r = check_mesh(tmp_path / "c")
+    assert r.ok and r.n_cells == res.n_cells
+    assert r.volume == pytest.approx(g.planar_wedge_volume, rel=1e-6)
+    msh = meshio.read(tmp_path / "c" / "silo.msh")
+    z = np.unique(np.round(msh.points[np.abs(msh.points[:, 0]) < 1e-12][:, 2], 9))
+    dz = np.diff(z)                            # axial heights along the axis
+    hopper, bin_ = dz[:res.n_hopper], dz[res.n_hopper:]
+    assert hopper.sum() == pytest.approx(g.hopper_height)
+    assert hopper[0] / hopper[-1] == pytest.approx(3.0, rel=1e-6)
+    assert bin_[-1] / bin_[0] == pytest.approx(3.0, rel=1e-6)
+    with pytest.raises(ValueError, match="transition_grading"):
+        MeshResolution(6, 20, 10, transition_grading=0.5)

@@ -175,13 +175,17 @@ class MeshResolution:
     n_radial: cells from the axis to the wall (bin and hopper alike);
     n_bin, n_hopper: cells along z in the bin and in the hopper;
     wall_grading: width of the axis cell / width of the wall cell (>= 1),
-    a geometric progression toward the bin and hopper walls.
+    a geometric progression toward the bin and hopper walls;
+    transition_grading: axial height of the cells at the outlet and at the
+    top / height of the cells at the bin-hopper transition (>= 1), a
+    geometric progression toward the transition in the bin and in the hopper.
     """
 
     n_radial: int
     n_bin: int
     n_hopper: int
     wall_grading: float = 1.0
+    transition_grading: float = 1.0
     name: str = field(default="custom", compare=False)
 
     def __post_init__(self) -> None:
@@ -189,9 +193,11 @@ class MeshResolution:
             v = getattr(self, n)
             if not isinstance(v, (int, np.integer)) or v < 1:
                 raise ValueError(f"{n} must be a positive integer, got {v!r}")
-        _require_finite("wall_grading", self.wall_grading)
-        if self.wall_grading < 1:
-            raise ValueError(f"wall_grading must be >= 1, got {self.wall_grading!r}")
+        for n in ("wall_grading", "transition_grading"):
+            v = getattr(self, n)
+            _require_finite(n, v)
+            if v < 1:
+                raise ValueError(f"{n} must be >= 1, got {v!r}")
 
     @classmethod
     def preset(cls, name: str) -> "MeshResolution":
@@ -213,6 +219,13 @@ class MeshResolution:
         if self.n_radial == 1:
             return 1.0
         return self.wall_grading ** (-1.0 / (self.n_radial - 1))
+
+    def axial_progression(self, n: int) -> float:
+        """Ratio of neighbouring axial cell heights over ``n`` cells, from
+        the transition to the outlet or the top (>= 1)."""
+        if n == 1:
+            return 1.0
+        return self.transition_grading ** (1.0 / (n - 1))
 
     def radial_nodes(self, radius: float) -> np.ndarray:
         """Radial node positions [m] from the axis (0) to the wall (radius)."""

@@ -97,10 +97,14 @@ def write_silo_msh(path: str | Path, geometry: SiloGeometry,
         for line in (outlet, transition, top):
             geo.mesh.setTransfiniteCurve(line, res.n_radial + 1, "Progression",
                                          res.progression)
+        # hopper lines run outlet -> transition (cells shrink toward it), bin
+        # lines transition -> top (cells grow away from it)
         for line in (hopper_wall, hopper_axis):
-            geo.mesh.setTransfiniteCurve(line, res.n_hopper + 1)
+            geo.mesh.setTransfiniteCurve(line, res.n_hopper + 1, "Progression",
+                                         1.0 / res.axial_progression(res.n_hopper))
         for line in (bin_wall, bin_axis):
-            geo.mesh.setTransfiniteCurve(line, res.n_bin + 1)
+            geo.mesh.setTransfiniteCurve(line, res.n_bin + 1, "Progression",
+                                         res.axial_progression(res.n_bin))
         for s in (hopper, bin_):
             geo.mesh.setTransfiniteSurface(s)
             geo.mesh.setRecombine(2, s)
