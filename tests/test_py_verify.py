@@ -42,8 +42,10 @@ def profiles(monkeypatch):
     coarse[i_trans] += 150.0     # 5%: reported as max_transition
     coarse[i_away] += 30.0       # 1%: the max away from the singular points
     coarse[-1] += 900.0          # top-corner face: left out of everything
+    fine = smooth(z_fine)
+    fine[-1] += 6000.0           # the fine top-corner face: not the scale either
     table = {"coarse": _profile(z_coarse, coarse),
-             "fine": _profile(z_fine, smooth(z_fine))}
+             "fine": _profile(z_fine, fine)}
     monkeypatch.setattr(verify, "read_wall_profile", lambda case: table[Path(case).name])
     monkeypatch.setattr(verify, "case_geometry", lambda case: G)
     return z_coarse[i_away]

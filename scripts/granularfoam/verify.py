@@ -78,13 +78,17 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     mesh's face heights), as fractions of the finer mesh's max sigma_n:
     ``max`` away from the outlet edge, the transition and the top corner,
     ``max_transition`` within TRANSITION of the transition, ``median`` over
-    all faces but the top corner."""
+    all faces but the top corner.  The finer maximum leaves out the top
+    corner too: the stress on the corner face is an artefact of the corner
+    (twice the bin's maximum on the fine mesh) and would halve every
+    fraction."""
     a = read_wall_profile(coarser)
     ref = read_wall_profile(finer)
     g = case_geometry(finer)
     z_t = g.hopper_height
     top = a.z < g.free_surface_height - TOP_CORNER
-    d = np.abs(a.sigma_n - np.interp(a.z, ref.z, ref.sigma_n)) / np.abs(ref.sigma_n).max()
+    scale = np.abs(ref.sigma_n[ref.z < g.free_surface_height - TOP_CORNER]).max()
+    d = np.abs(a.sigma_n - np.interp(a.z, ref.z, ref.sigma_n)) / scale
     near_t = np.abs(a.z - z_t) < TRANSITION
     away = top & (a.z > OUTLET_EDGE) & ~near_t
     return {"max": float(d[away].max()),
