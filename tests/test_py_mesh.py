@@ -179,16 +179,22 @@ def test_href_and_geometry_json(coarse_case):
     assert info["n_cells"] == PRESETS["coarse"].n_cells
 
 
+def _mesh_and_check(case, g: SiloGeometry, res: MeshResolution) -> None:
+    """Mesh ``case`` (the shear-band warning silenced); checkMesh passes, with
+    the resolution's cell count and the wedge's volume."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        make_silo_mesh(case, g, res)
+    r = check_mesh(case)
+    assert r.ok and r.n_cells == res.n_cells
+    assert r.volume == pytest.approx(g.planar_wedge_volume, rel=1e-6)
+
+
 def test_other_geometry_meshes_with_its_own_volume(tmp_path):
     g = SiloGeometry(bin_radius=0.15, bin_height=0.8, hopper_height=0.5,
                      outlet_diameter=0.06, wedge_angle=2.0)
     res = MeshResolution(16, 30, 20, wall_grading=2.0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        make_silo_mesh(tmp_path / "c", g, res)
-    r = check_mesh(tmp_path / "c")
-    assert r.ok and r.n_cells == res.n_cells
-    assert r.volume == pytest.approx(g.planar_wedge_volume, rel=1e-6)
+    _mesh_and_check(tmp_path / "c", g, res)
     assert FoamFile(tmp_path / "c/constant/hRef")["value"] == pytest.approx(1.3)
 
 
@@ -211,12 +217,7 @@ def test_transition_grading_shrinks_the_axial_cells_toward_the_transition(tmp_pa
     the transition, in the bin and in the hopper, on the wall and the axis."""
     res = MeshResolution(6, 20, 10, wall_grading=2.0, transition_grading=3.0)
     g = SiloGeometry()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        make_silo_mesh(tmp_path / "c", g, res)
-    r = check_mesh(tmp_path / "c")
-    assert r.ok and r.n_cells == res.n_cells
-    assert r.volume == pytest.approx(g.planar_wedge_volume, rel=1e-6)
+    _mesh_and_check(tmp_path / "c", g, res)
     msh = meshio.read(tmp_path / "c" / "silo.msh")
     z = np.unique(np.round(msh.points[np.abs(msh.points[:, 0]) < 1e-12][:, 2], 9))
     dz = np.diff(z)                            # axial heights along the axis
