@@ -151,6 +151,31 @@ def test_plane_shear_against_bvp(tmp_path, linearised):
     assert np.abs(U[:, 1]).max() < 1e-10 * SHEAR.V
 
 
+def test_linearised_heating_keeps_the_steady_state_where_nu_is_capped(tmp_path):
+    """With nuMax low enough that the cold layers next to the walls sit at the
+    cap, the Newton-linearised heating (which uses the exponential's
+    derivative there too) reaches the same steady state as the explicit
+    heating: its two terms cancel at convergence."""
+    nu_max = 6e-4                      # dp^2 eta0 exp(thetaStar/theta): theta < 0.56 capped
+    results = {}
+    for linearised in (False, True):
+        case = _shear_case(tmp_path / str(linearised))
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["endTime"] = 400
+            cd["writeInterval"] = 400
+        with FoamFile(case / "constant" / "transportProperties") as tp:
+            tp["linearisedHeating"] = linearised
+            tp["granularTemperatureCoeffs"]["nuMax"] = nu_max
+        foam("granularPimpleFoam", case)
+        results[linearised] = (_field(case, "400", "U")[:, 0],
+                               _field(case, "400", "theta"), _field(case, "400", "nu"))
+    (u0, th0, nu0), (u1, th1, nu1) = results[False], results[True]
+    capped = nu1 >= nu_max * (1 - 1e-12)
+    assert 0 < capped.sum() < capped.size, "the cap must be active in part of the layer"
+    assert np.abs(u1 - u0).max() / SHEAR.V < 1e-6
+    assert np.abs(th1 / th0 - 1).max() < 1e-6
+
+
 def test_serial_equals_parallel(tmp_path):
     """The shear layer on 1 and on 2 MPI ranks agrees to 1e-8."""
     serial = _shear_case(tmp_path / "serial")
