@@ -189,6 +189,14 @@ def _as_profile(z: ArrayLike, sigma_w: ArrayLike) -> tuple[np.ndarray, np.ndarra
     return z[ok], s[ok]
 
 
+#: Search boxes of the fits (curve_fit bounds): phi_w of Janssen's bin [deg];
+#: phi of Walker's hopper [deg] and f = phi_w/phi there.  An angle that ends
+#: on one of them is not determined by the profile (study.fit_at_bound).
+JANSSEN_PHI_W_BOUNDS = (1e-3, 89.0)
+WALKER_PHI_BOUNDS = (1.0, 89.0)
+WALKER_F_BOUNDS = (1e-4, 0.9999)
+
+
 def fit_janssen(z: ArrayLike, sigma_w: ArrayLike, geometry: SiloGeometry,
                 rho: float, g: float = 9.81, K: float | None = 1.0) -> JanssenFit:
     """Fit Janssen's sigma_w to the bin wall normal stress sigma_w [Pa] at heights z [m].
@@ -212,11 +220,13 @@ def fit_janssen(z: ArrayLike, sigma_w: ArrayLike, geometry: SiloGeometry,
     if K is not None:
         def model(h, phi_w):
             return janssen_wall_stress(h, rho, g, D, np.tan(np.radians(phi_w)), K)
-        p0, bounds = [20.0], ([1e-3], [89.0])
+        lo, hi = JANSSEN_PHI_W_BOUNDS
+        p0, bounds = [20.0], ([lo], [hi])
     else:
         def model(h, phi_w, k):
             return janssen_wall_stress(h, rho, g, D, np.tan(np.radians(phi_w)), k)
-        p0, bounds = [20.0, 1.0], ([1e-3, 1e-3], [89.0, 20.0])
+        lo, hi = JANSSEN_PHI_W_BOUNDS
+        p0, bounds = [20.0, 1.0], ([lo, 1e-3], [hi, 20.0])
     popt, pcov = curve_fit(model, h, s, p0=p0, bounds=bounds)
     err = np.sqrt(np.diag(pcov))
     res = s - model(h, *popt)
@@ -255,7 +265,9 @@ def fit_walker(z: ArrayLike, sigma_w: ArrayLike, geometry: SiloGeometry,
         return walker_wall_stress(x, rho, g, alpha, phi, f * phi, x_t, sigma_vt)
 
     start = [p0[0], min(max(p0[1] / p0[0], 0.01), 0.99)]
-    popt, pcov_f = curve_fit(model, x, s, p0=start, bounds=([1.0, 1e-4], [89.0, 0.9999]))
+    popt, pcov_f = curve_fit(model, x, s, p0=start,
+                             bounds=([WALKER_PHI_BOUNDS[0], WALKER_F_BOUNDS[0]],
+                                     [WALKER_PHI_BOUNDS[1], WALKER_F_BOUNDS[1]]))
     phi, f = popt
     jac = np.array([[1.0, 0.0], [f, phi]])            # d(phi, phi_w)/d(phi, f)
     pcov = jac @ pcov_f @ jac.T

@@ -55,6 +55,7 @@ from matplotlib.figure import Figure
 from . import checks
 from .analysis import case_density, case_geometry, case_gravity, fit_profile
 from .case import PARAMETERS, parse_overrides, read_case_parameters, template_dir
+from .fits import JANSSEN_PHI_W_BOUNDS, WALKER_F_BOUNDS, WALKER_PHI_BOUNDS
 from .flowfield import plot_flow_field, read_flow_field
 from .geometry import PRESETS, SiloGeometry
 from .plotting import plot_profiles, plot_wall_normal_stress
@@ -443,17 +444,15 @@ def profile_summary(profile: WallProfile, geometry: SiloGeometry, rho: float,
 
 def fit_at_bound(fit: Mapping[str, float], tol: float = 1e-3) -> list[str]:
     """The fitted angles that ended on a bound of the fits' search box
-    (fits.fit_janssen: 1e-3 < phi_w < 89 deg; fits.fit_walker: 1 < phi < 89 deg,
-    1e-4 < phi_w/phi < 0.9999): not determined by the profile."""
-    out = []
-    if not 1 + tol < fit["phi"] < 89 - tol:
-        out.append("phi")
-    if not 1e-3 * (1 + tol) < fit["phi_w_bin"] < 89 - tol:
-        out.append("phi_w_bin")
-    f = fit["phi_w_hopper"] / fit["phi"]
-    if not 1e-4 * (1 + tol) < f < 0.9999 - tol:
-        out.append("phi_w_hopper")
-    return out
+    (fits.JANSSEN_PHI_W_BOUNDS, WALKER_PHI_BOUNDS, WALKER_F_BOUNDS for
+    f = phi_w/phi): not determined by the profile."""
+    def inside(v: float, bounds: tuple[float, float]) -> bool:
+        return bounds[0] * (1 + tol) < v < bounds[1] - tol
+
+    values = {"phi": (fit["phi"], WALKER_PHI_BOUNDS),
+               "phi_w_bin": (fit["phi_w_bin"], JANSSEN_PHI_W_BOUNDS),
+               "phi_w_hopper": (fit["phi_w_hopper"] / fit["phi"], WALKER_F_BOUNDS)}
+    return [name for name, (v, b) in values.items() if not inside(v, b)]
 
 
 def _final_time(case: Path) -> str:
