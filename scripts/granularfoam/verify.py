@@ -28,7 +28,7 @@ import numpy as np
 
 from . import checks
 from .analysis import case_geometry
-from .results import TOP_CORNER, read_wall_profile
+from .results import TOP_CORNER, WallProfile, read_wall_profile
 from .sweep import Variant, is_finished, run_variant, run_variants  # noqa: F401 (re-exported)
 
 
@@ -53,13 +53,19 @@ STUDIES: dict[str, list[Variant]] = {
 }
 
 
+def _below_top_corner(profile: WallProfile, case: Path) -> np.ndarray:
+    """The faces of ``profile`` (of ``case``) not at the free-surface corner,
+    whose stress is an artefact of the corner (twice the bin's maximum on
+    the fine mesh): left out of every difference and of every scale."""
+    return profile.z < case_geometry(case).free_surface_height - TOP_CORNER
+
+
 def profile_difference(case: Path, reference: Path) -> float:
     """max |sigma_n - sigma_n,ref| / max sigma_n,ref, at the reference's face
     heights (interpolated along the wall), top corner left out."""
     ref = read_wall_profile(reference)
     other = read_wall_profile(case)
-    H = case_geometry(reference).free_surface_height
-    keep = ref.z < H - TOP_CORNER
+    keep = _below_top_corner(ref, reference)
     s = np.interp(ref.z[keep], other.z, other.sigma_n)
     return float(np.abs(s - ref.sigma_n[keep]).max() / np.abs(ref.sigma_n[keep]).max())
 
@@ -79,17 +85,13 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     ``max`` away from the outlet edge, the transition and the top corner,
     ``max_transition`` within TRANSITION of the transition, ``median`` over
     all faces but the top corner.  The finer maximum leaves out the top
-    corner too: the stress on the corner face is an artefact of the corner
-    (twice the bin's maximum on the fine mesh) and would halve every
-    fraction."""
+    corner too (with it, every fraction was half of the real one)."""
     a = read_wall_profile(coarser)
     ref = read_wall_profile(finer)
-    g = case_geometry(finer)
-    z_t = g.hopper_height
-    top = a.z < g.free_surface_height - TOP_CORNER
-    scale = np.abs(ref.sigma_n[ref.z < g.free_surface_height - TOP_CORNER]).max()
+    top = _below_top_corner(a, finer)
+    scale = np.abs(ref.sigma_n[_below_top_corner(ref, finer)]).max()
     d = np.abs(a.sigma_n - np.interp(a.z, ref.z, ref.sigma_n)) / scale
-    near_t = np.abs(a.z - z_t) < TRANSITION
+    near_t = np.abs(a.z - case_geometry(finer).hopper_height) < TRANSITION
     away = top & (a.z > OUTLET_EDGE) & ~near_t
     return {"max": float(d[away].max()),
             "z_of_max": float(a.z[away][np.argmax(d[away])]),
@@ -110,7 +112,7 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
         raise RuntimeError("; ".join(str(e) for e in failed.values()))
     ref = runs[REFERENCE.name]
     cases = [runs[v.name] for v in variants]
-    result: dict[str, Any] = {"reference": {"steady_time": checks.steady_time(ref),
+    result: dict[str, Any] = {REFERENCE.name: {"steady_time": checks.steady_time(ref),
                                             "bounds": checks.bounds_report(ref)}}
     for v, case in zip(variants, cases):
         result[v.name] = {
@@ -126,16 +128,14 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
                                                 by_name["mesh-fine"]),
             "coarse_vs_standard": mesh_difference(ref, by_name["mesh-standard"]),
         }
-    result["not_steady"] = [name for name, r in [("reference", result["reference"]),
-                                                 *((v.name, result[v.name]) for v in variants)]
-                            if r["steady_time"] is None]
+    names = [REFERENCE.name, *(v.name for v in variants)]
+    result["not_steady"] = [n for n in names if result[n]["steady_time"] is None]
     (workdir / "verify.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"\n{'variant':<20} {'mesh':<9} {'steady t [s]':>12} {'max diff':>10}")
-    for name, r in result.items():
-        if name in ("reference", "mesh_convergence", "not_steady"):
-            continue
+    for v in variants:
+        r = result[v.name]
         steady = "not steady" if r["steady_time"] is None else r["steady_time"]
-        print(f"{name:<20} {r['mesh']:<9} {steady:>12} "
+        print(f"{v.name:<20} {r['mesh']:<9} {steady:>12} "
               f"{100 * r['max_difference']:>9.3f}%")
     for pair, m in result.get("mesh_convergence", {}).items():
         print(f"{pair}: max {100 * m['max']:.2f}% at z = {m['z_of_max']:.3f} m "
