@@ -254,3 +254,46 @@ def test_theta_runaway_stops_the_run(tmp_path):
     assert m, proc.stdout[-2000:]
     assert float(m.group(1)) > 0.55
     assert not (case / m.group(2)).exists()
+
+
+def _lid_cavity(tmp_path: Path, alpha: float, independent: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The closed box column as a lid-driven Stokes cavity (lid 1 cm/s, nu
+    0.2 m2/s, theta frozen), one time step of 1e4 s converged by 600 SIMPLEC
+    outer correctors with U relaxed by ``alpha``: returns U and p_rgh."""
+    case = _column(tmp_path / f"a{alpha}-{independent}", "box")
+    with FoamFile(case / "0" / "U") as f:
+        f["boundaryField"]["top"] = {"type": "fixedValue", "value": np.array([0.01, 0.0, 0.0])}
+    with FoamFile(case / "0" / "p_rgh") as f:
+        f["boundaryField"]["top"] = {"type": "fixedFluxPressure", "value": 0}
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        tp["solveTheta"] = False
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["deltaT"] = 1e4
+        cd["endTime"] = 1e4
+        cd["writeInterval"] = 1
+    with FoamFile(case / "system" / "fvSolution") as fv:
+        fv["PIMPLE"]["nOuterCorrectors"] = 600
+        fv["PIMPLE"]["nCorrectors"] = 1
+        fv["PIMPLE"]["nNonOrthogonalCorrectors"] = 0
+        fv["PIMPLE"]["pRefCell"] = 0
+        fv["PIMPLE"]["pRefValue"] = 0
+        fv["PIMPLE"]["relaxationIndependentFlux"] = independent
+        fv["relaxationFactors"] = {"equations": {"U": alpha, "UFinal": alpha}}
+    out = foam("granularPimpleFoam", case).stdout
+    assert ("Face flux independent of the U relaxation factor" in out) == independent
+    return _field(case, "10000", "U"), _field(case, "10000", "p_rgh")
+
+
+def test_relaxation_independent_flux(tmp_path):
+    """The converged (steady) solution of a Stokes cavity depends on the U
+    relaxation factor through the Rhie-Chow face flux: relaxed by 0.5 it is
+    1-2% off the unrelaxed one.  With relaxationIndependentFlux (Majumdar's
+    correction) the relaxed run converges to the unrelaxed solution to
+    round-off."""
+    U1, p1 = _lid_cavity(tmp_path, 1.0, False)
+    U_off, p_off = _lid_cavity(tmp_path, 0.5, False)
+    U_on, p_on = _lid_cavity(tmp_path, 0.5, True)
+    lid, p_scale = 0.01, np.abs(p1).max()
+    assert np.abs(U_off - U1).max() / lid > 1e-3           # the dependence is there
+    assert np.abs(U_on - U1).max() / lid < 1e-9
+    assert np.abs(p_on - p1).max() / p_scale < 1e-9

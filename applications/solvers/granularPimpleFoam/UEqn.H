@@ -13,6 +13,19 @@ tmp<fvVectorMatrix> tUEqn
 );
 fvVectorMatrix& UEqn = tUEqn.ref();
 
+// relaxationIndependentFlux: keep what the relaxation adds to H/A, the
+// velocity U* it relaxes towards and the face flux phi* of that iterate, for
+// pEqn.H (docs/numerics.md, Finding 18)
+autoPtr<volScalarField> AUnrelaxed;
+autoPtr<volVectorField> UStar;
+autoPtr<surfaceScalarField> phiStar;
+if (relaxationIndependentFlux)
+{
+    AUnrelaxed.reset(new volScalarField("AUnrelaxed", UEqn.A()));
+    UStar.reset(new volVectorField("UStar", U));
+    phiStar.reset(new surfaceScalarField("phiStar", phi));
+}
+
 UEqn.relax();
 
 fvOptions.constrain(UEqn);

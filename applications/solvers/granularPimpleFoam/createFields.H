@@ -123,6 +123,16 @@ if (linearisedHeating)
     Info<< "Shear heating Newton-linearised in theta" << nl;
 }
 
+// PIMPLE { relaxationIndependentFlux yes; }: the face flux of the pressure
+// equation does not depend on the U relaxation factor at convergence
+// (Majumdar's correction; pEqn.H).  Off by default, as in pimpleFoam.
+const bool relaxationIndependentFlux =
+    pimple.dict().lookupOrDefault<bool>("relaxationIndependentFlux", false);
+if (relaxationIndependentFlux)
+{
+    Info<< "Face flux independent of the U relaxation factor" << nl;
+}
+
 // Diffusivity of theta, dp^2 k' [m2/s]
 const dimensionedScalar thetaDiffusivity("thetaDiffusivity", sqr(dp)*kPrime);
 

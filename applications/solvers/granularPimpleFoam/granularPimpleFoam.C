@@ -30,7 +30,10 @@ Description
 
     The pressure-velocity coupling is pimpleFoam's, with its consistent
     (SIMPLEC) form (PIMPLE { consistent yes; }), which this viscous-dominated
-    regime needs.  theta is solved in each outer corrector after the pressure
+    regime needs.  With PIMPLE { relaxationIndependentFlux yes; } the face
+    flux of the pressure equation gets Majumdar's correction, so that the
+    converged (steady) solution does not depend on the U relaxation factor.
+    theta is solved in each outer corrector after the pressure
     correctors and before the viscosity is updated.
 
 Usage

@@ -12,6 +12,30 @@ surfaceScalarField phiHbyA
   + MRF.zeroFilter(fvc::interpolate(rAU)*fvc::ddtCorr(U, phi))
 );
 
+// Relaxation-independent face flux (Majumdar 1988).  The relaxed momentum
+// equation gives H/A = f U* + (the unrelaxed part), f = 1 - A0/A, and the
+// interpolated f U* makes the converged flux, and so the steady state,
+// depend on the relaxation factor (docs/numerics.md, Findings 11, 18).
+// Replacing the interpolated f U* by f times the face flux phi* of the same
+// iterate removes that: at convergence phi = phi*, U = U*.
+if (relaxationIndependentFlux)
+{
+    const volScalarField fRelax(1.0 - AUnrelaxed()*rAU);
+    surfaceScalarField phiRelax
+    (
+        fvc::interpolate(fRelax)*(phiStar() - fvc::flux(UStar()))
+    );
+    // Boundary fluxes are the velocity BCs' own: no correction there
+    forAll(phiRelax.boundaryField(), patchi)
+    {
+        if (!phiRelax.boundaryField()[patchi].coupled())
+        {
+            phiRelax.boundaryFieldRef()[patchi] = Zero;
+        }
+    }
+    phiHbyA += phiRelax;
+}
+
 MRF.makeRelative(phiHbyA);
 
 if (p_rgh.needReference())
