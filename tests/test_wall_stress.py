@@ -14,6 +14,7 @@ at rest with the function object in controlDict.
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -438,3 +439,56 @@ def test_granular_pimple_foam_column_at_rest(case_dir):
     weight = rho * G * width * height * DEPTH
     np.testing.assert_allclose(h["bottom:Fn_z"], -weight, rtol=1e-6)
     np.testing.assert_allclose(h["left:Fn_z"], 0, atol=1e-6 * weight)
+
+
+def _column_approaching_steady(case_dir: Path, name: str, extrapolate: bool,
+                               ratio: float, tolerance: float) -> list[tuple[float, float]]:
+    """The column at rest with its top pressure approaching P geometrically,
+    P (1 - ratio^t), so that the wall stress changes by a factor ``ratio``
+    less each second; granularWallStress checks the steady state every 1 s.
+    Returns the (time, change) of every check, and the time the run ended."""
+    case = copy_case("ws_gpf_column", case_dir / name)
+    foam("blockMesh", case)
+    P = 10.0
+    table = " ".join(f"({t} {P * (1 - ratio**t):.15g})" for t in range(0, 121))
+    p_rgh = case / "0" / "p_rgh"
+    text = p_rgh.read_text()
+    top = "top             { type fixedValue; value uniform 0; }"
+    assert top in text
+    p_rgh.write_text(text.replace(top, "top { type uniformFixedValue; "
+                                  f"uniformValue table ({table}); value uniform 0; }}"))
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["deltaT"] = 1
+        cd["endTime"] = 120
+        cd["writeInterval"] = 1000
+        ws = cd["functions"]["wallStress"]
+        ws["steadyTolerance"] = tolerance
+        ws["steadyInterval"] = 1
+        ws["steadyExtrapolate"] = extrapolate
+    out = foam("granularPimpleFoam", case).stdout
+    checks = [float(m) for m in re.findall(r"steady check: sigma_n changed by (\S+)", out)]
+    end = re.search(r"steady state reached at t = (\S+);", out)
+    assert end, out[-2000:]
+    return checks, float(end.group(1))
+
+
+def test_steady_criterion_extrapolates_the_change_still_to_come(case_dir):
+    """With changes decaying by 0.8 per interval, the change still to come is
+    4 times the last one.  The plain criterion ends the run at the first
+    change below the tolerance; with steadyExtrapolate it waits until the
+    extrapolated remainder c r/(1 - r), recomputed here from the logged
+    changes, is below it too: 6-7 intervals later."""
+    ratio, tol = 0.8, 1e-3
+    plain, t_plain = _column_approaching_steady(case_dir, "plain", False, ratio, tol)
+    extra, t_extra = _column_approaching_steady(case_dir, "extrapolated", True, ratio, tol)
+    # checks at t = 2, 3, ...: the k-th check's change is logged at t = k + 2
+    assert plain == pytest.approx(extra[:len(plain)], rel=1e-9)
+    c = np.array(extra)
+    r = c[1:] / c[:-1]
+    assert np.all((r > 0.7) & (r < 0.81)), r           # geometric, as built
+    first_plain = int(np.argmax(c < tol))
+    remaining = c[1:] * r / (1 - r)
+    first_extra = 1 + int(np.argmax((c[1:] < tol) & (remaining < tol)))
+    assert t_plain == first_plain + 2
+    assert t_extra == first_extra + 2
+    assert 5 <= first_extra - first_plain <= 8

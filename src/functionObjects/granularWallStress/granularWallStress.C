@@ -318,6 +318,8 @@ Foam::functionObjects::granularWallStress::granularWallStress
     steadyAfter_(0),
     steadyRefTime_(-1),
     steadyRef_(),
+    steadyExtrapolate_(false),
+    steadyLastChange_(-1),
     steadyReached_(false)
 {
     read(dict);
@@ -428,7 +430,9 @@ bool Foam::functionObjects::granularWallStress::read(const dictionary& dict)
             << "steadyInterval " << steadyInterval_ << ": must be > 0 [s]"
             << exit(FatalIOError);
     }
+    steadyExtrapolate_ = dict.lookupOrDefault<bool>("steadyExtrapolate", false);
     steadyRefTime_ = -1;
+    steadyLastChange_ = -1;
     steadyReached_ = false;
 
     Info<< type() << " " << name() << ": wall patches";
@@ -620,9 +624,28 @@ void Foam::functionObjects::granularWallStress::checkSteady
         Info<< type() << " " << name() << " steady check: sigma_n changed by "
             << change << " of its maximum over the last "
             << (t - steadyRefTime_) << " s (tolerance " << steadyTolerance_
-            << ")" << endl;
+            << ")";
 
-        if (change < steadyTolerance_)
+        bool steady = change < steadyTolerance_;
+        if (steadyExtrapolate_)
+        {
+            // Geometric decay c, c r, c r^2, ...: still to come c r/(1 - r)
+            const scalar ratio =
+                steadyLastChange_ > 0 ? change/steadyLastChange_ : GREAT;
+            const scalar remaining =
+                ratio < 1 ? change*ratio/(1 - ratio) : GREAT;
+            Info<< "; decay ratio ";
+            if (ratio < GREAT) { Info<< ratio; } else { Info<< "-"; }
+            Info<< ", still to come ";
+            if (remaining < GREAT) { Info<< remaining; } else { Info<< "-"; }
+            steady =
+                (steady && remaining < steadyTolerance_)
+             || change < 0.01*steadyTolerance_;
+        }
+        Info<< endl;
+        steadyLastChange_ = change;
+
+        if (steady)
         {
             Info<< type() << " " << name() << ": steady state reached at t = "
                 << time_.timeName() << "; writing and ending the run" << nl

@@ -122,12 +122,20 @@ Usage
         steadyTolerance | end the run when sigma_n changes by less than this fraction of its maximum over steadyInterval (0: off) | no | 0
         steadyInterval | the interval of the steady check [s]  | no       | 10
         steadyAfter | no steady check before this time [s]     | no       | 0
+        steadyExtrapolate | also require the change still to come, extrapolated from the decay of the changes, below steadyTolerance | no | no
     \endtable
 
     Steady state: with steadyTolerance > 0, every steadyInterval seconds of
     simulated time (from steadyAfter on) the largest change of sigma_n on the
     selected walls since the last check, divided by the largest |sigma_n|, is
-    logged; when it is below steadyTolerance the run writes and ends.
+    logged; when it is below steadyTolerance the run writes and ends.  With
+    steadyExtrapolate, the change c over an interval and the one before it,
+    c0, give the decay ratio r = c/c0 and the change still to come if the
+    decay is geometric, c r/(1 - r); the run ends when both c and that are
+    below steadyTolerance (r >= 1: not decaying, no end), or when c is below
+    a hundredth of steadyTolerance.  On a fine mesh, whose approach to the
+    steady state is slow, the plain criterion stops while the profile still
+    has several times the tolerance to go.
 
     An unknown patch (or wildcard/group selecting nothing) or a non-wall
     patch in \c patches stops with an error naming it. Use the group
@@ -219,6 +227,13 @@ class granularWallStress
 
             //- Reference sigma_n of each selected patch
             List<scalarField> steadyRef_;
+
+            //- Also require the change still to come, extrapolated from the
+            //  decay of the last two changes, to be below the tolerance
+            bool steadyExtrapolate_;
+
+            //- The change over the last interval, -1 if none
+            scalar steadyLastChange_;
 
             //- The criterion has been met (and the run ended)
             bool steadyReached_;
