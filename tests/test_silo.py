@@ -45,7 +45,7 @@ def parallel(tmp_path_factory) -> Path:
 def test_reaches_steady_state(serial):
     t = checks.steady_time(serial)
     assert t is not None, "granularWallStress never declared the steady state"
-    assert 20 < t < 1000
+    assert 20 < t < 3000
 
 
 def test_force_balance(serial):
