@@ -256,11 +256,13 @@ def test_theta_runaway_stops_the_run(tmp_path):
     assert not (case / m.group(2)).exists()
 
 
-def _lid_cavity(tmp_path: Path, alpha: float, independent: bool) -> tuple[np.ndarray, np.ndarray]:
+def _lid_cavity(tmp_path: Path, alpha: float, independent: bool,
+                ranks: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """The closed box column as a lid-driven Stokes cavity (lid 1 cm/s, nu
     0.2 m2/s, theta frozen), one time step of 1e4 s converged by 600 SIMPLEC
-    outer correctors with U relaxed by ``alpha``: returns U and p_rgh."""
-    case = _column(tmp_path / f"a{alpha}-{independent}", "box")
+    outer correctors with U relaxed by ``alpha``, on ``ranks`` MPI ranks:
+    returns U and p_rgh."""
+    case = _column(tmp_path / f"a{alpha}-{independent}-np{ranks}", "box")
     with FoamFile(case / "0" / "U") as f:
         f["boundaryField"]["top"] = {"type": "fixedValue", "value": np.array([0.01, 0.0, 0.0])}
     with FoamFile(case / "0" / "p_rgh") as f:
@@ -279,7 +281,15 @@ def _lid_cavity(tmp_path: Path, alpha: float, independent: bool) -> tuple[np.nda
         fv["PIMPLE"]["pRefValue"] = 0
         fv["PIMPLE"]["relaxationIndependentFlux"] = independent
         fv["relaxationFactors"] = {"equations": {"U": alpha, "UFinal": alpha}}
-    out = foam("granularPimpleFoam", case).stdout
+    if ranks == 1:
+        out = foam("granularPimpleFoam", case).stdout
+    else:
+        (case / "system" / "decomposeParDict").write_text(
+            "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
+            f"numberOfSubdomains {ranks};\nmethod simple;\ncoeffs {{ n (1 1 {ranks}); }}\n")
+        foam("decomposePar", case)
+        out = mpirun(ranks, "granularPimpleFoam", case).stdout
+        foam(["reconstructPar", "-latestTime"], case)
     assert ("Face flux independent of the U relaxation factor" in out) == independent
     return _field(case, "10000", "U"), _field(case, "10000", "p_rgh")
 
@@ -297,3 +307,11 @@ def test_relaxation_independent_flux(tmp_path):
     assert np.abs(U_off - U1).max() / lid > 1e-3           # the dependence is there
     assert np.abs(U_on - U1).max() / lid < 1e-9
     assert np.abs(p_on - p1).max() / p_scale < 1e-9
+
+
+def test_relaxation_independent_flux_in_parallel(tmp_path):
+    """The corrected cavity on 2 ranks (the box split half-way up) equals the serial one to 1e-9."""
+    U1, p1 = _lid_cavity(tmp_path, 0.5, True)
+    U2, p2 = _lid_cavity(tmp_path, 0.5, True, ranks=2)
+    assert np.abs(U2 - U1).max() / 0.01 < 1e-9
+    assert np.abs(p2 - p1).max() / np.abs(p1).max() < 1e-9
