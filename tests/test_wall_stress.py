@@ -442,11 +442,12 @@ def test_granular_pimple_foam_column_at_rest(case_dir):
 
 
 def _column_approaching_steady(case_dir: Path, name: str, extrapolate: bool,
-                               ratio: float, tolerance: float) -> list[tuple[float, float]]:
+                               ratio: float, tolerance: float) -> tuple[list[float], float]:
     """The column at rest with its top pressure approaching P geometrically,
     P (1 - ratio^t), so that the wall stress changes by a factor ``ratio``
     less each second; granularWallStress checks the steady state every 1 s.
-    Returns the (time, change) of every check, and the time the run ended."""
+    Returns the logged change of every check, in order, and the time the
+    run ended."""
     case = copy_case("ws_gpf_column", case_dir / name)
     foam("blockMesh", case)
     P = 10.0

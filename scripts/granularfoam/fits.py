@@ -217,15 +217,14 @@ def fit_janssen(z: ArrayLike, sigma_w: ArrayLike, geometry: SiloGeometry,
     h = geometry.free_surface_height - z
     D = geometry.bin_diameter
 
+    lo, hi = JANSSEN_PHI_W_BOUNDS
     if K is not None:
         def model(h, phi_w):
             return janssen_wall_stress(h, rho, g, D, np.tan(np.radians(phi_w)), K)
-        lo, hi = JANSSEN_PHI_W_BOUNDS
         p0, bounds = [20.0], ([lo], [hi])
     else:
         def model(h, phi_w, k):
             return janssen_wall_stress(h, rho, g, D, np.tan(np.radians(phi_w)), k)
-        lo, hi = JANSSEN_PHI_W_BOUNDS
         p0, bounds = [20.0, 1.0], ([lo, 1e-3], [hi, 20.0])
     popt, pcov = curve_fit(model, h, s, p0=p0, bounds=bounds)
     err = np.sqrt(np.diag(pcov))
@@ -265,9 +264,9 @@ def fit_walker(z: ArrayLike, sigma_w: ArrayLike, geometry: SiloGeometry,
         return walker_wall_stress(x, rho, g, alpha, phi, f * phi, x_t, sigma_vt)
 
     start = [p0[0], min(max(p0[1] / p0[0], 0.01), 0.99)]
+    # (lower, upper) of (phi, f)
     popt, pcov_f = curve_fit(model, x, s, p0=start,
-                             bounds=([WALKER_PHI_BOUNDS[0], WALKER_F_BOUNDS[0]],
-                                     [WALKER_PHI_BOUNDS[1], WALKER_F_BOUNDS[1]]))
+                             bounds=tuple(zip(WALKER_PHI_BOUNDS, WALKER_F_BOUNDS)))
     phi, f = popt
     jac = np.array([[1.0, 0.0], [f, phi]])            # d(phi, phi_w)/d(phi, f)
     pcov = jac @ pcov_f @ jac.T
