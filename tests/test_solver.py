@@ -315,3 +315,45 @@ def test_relaxation_independent_flux_in_parallel(tmp_path):
     U2, p2 = _lid_cavity(tmp_path, 0.5, True, ranks=2)
     assert np.abs(U2 - U1).max() / 0.01 < 1e-9
     assert np.abs(p2 - p1).max() / np.abs(p1).max() < 1e-9
+
+
+def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
+    """The box column as a cavity whose lid is ramped from rest (0 to 1 cm/s
+    over 5 s; theta solved), 5 steps of 3 outer correctors each, so that no
+    step is converged and a stale gradient would show; with or without
+    ``cache { grad(U); }``.  Returns U, p_rgh and theta at t = 5 s."""
+    case = _column(tmp_path / f"cached-{cached}", "box")
+    with FoamFile(case / "0" / "U") as f:
+        f["boundaryField"]["top"] = {"type": "fixedValue", "value": np.array([0.0, 0.0, 0.0])}
+    text = (case / "0" / "U").read_text()
+    (case / "0" / "U").write_text(re.sub(
+        r"top\s*\{[^}]*\}",
+        "top { type uniformFixedValue; uniformValue table ((0 (0 0 0)) (5 (0.01 0 0)));"
+        " value uniform (0 0 0); }", text, count=1))
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["deltaT"] = 1
+        cd["endTime"] = 5
+        cd["writeInterval"] = 5
+        # writes grad(U) if it is in the registry, i.e. if it was cached
+        cd["functions"] = {"gradU": {"type": "writeObjects", "libs": ["utilityFunctionObjects"],
+                                     "objects": ["grad(U)"], "writeControl": "writeTime"}}
+    with FoamFile(case / "system" / "fvSolution") as fv:
+        fv["PIMPLE"]["nOuterCorrectors"] = 3
+        if cached:
+            fv["cache"] = {"grad(U)": True}
+    foam("granularPimpleFoam", case)
+    assert (case / "5" / "grad(U)").exists() == cached
+    return {n: _field(case, "5", n) for n in ("U", "p_rgh", "theta")}
+
+
+def test_cached_grad_U_changes_nothing(tmp_path):
+    """grad(U) cached (fvSolution cache) gives the same fields bit for bit.
+    The solver updates U's BCs at the start of each step: the matrix assembly
+    updates them without marking U as changed, and the cache would then keep
+    the previous step's gradient for the first outer corrector (with the lid
+    ramped, the fields then differ: this test fails without that update)."""
+    plain = _ramped_lid(tmp_path, cached=False)
+    cached = _ramped_lid(tmp_path, cached=True)
+    assert np.abs(plain["U"]).max() > 1e-4                 # the lid drives a flow
+    for name in plain:
+        assert np.array_equal(plain[name], cached[name]), name

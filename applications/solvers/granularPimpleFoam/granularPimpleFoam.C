@@ -142,6 +142,12 @@ int main(int argc, char *argv[])
 
         Info<< "Time = " << runTime.timeName() << nl << endl;
 
+        // The velocity BCs at the new time (the outlet ramp), before any
+        // gradient of U is taken: a cached grad(U) (fvSolution cache) is
+        // then recomputed, as the matrix assembly updates them without
+        // marking U as changed
+        U.correctBoundaryConditions();
+
         // --- Pressure-velocity PIMPLE corrector loop
         while (pimple.loop())
         {
