@@ -56,12 +56,16 @@ def test_mesh_difference_separates_the_singular_points(profiles):
     assert m["max"] == pytest.approx(0.01, abs=1e-4)
     assert m["z_of_max"] == pytest.approx(profiles)
     assert m["max_transition"] == pytest.approx(0.05, abs=1e-4)
+    # the +150 Pa face is one of the two coarse faces below the transition
+    # within 0.05 m: their mean load is 75 Pa = 2.5% off
+    assert m["transition_load"] == pytest.approx(0.025, abs=2e-4)
     assert m["median"] < 1e-4          # elsewhere the profiles agree
 
 
 def test_mesh_difference_of_a_profile_with_itself_is_zero(profiles):
     m = verify.mesh_difference(Path("fine"), Path("fine"))
     assert m["max"] == 0 and m["max_transition"] == 0 and m["median"] == 0
+    assert m["transition_load"] == 0
 
 
 def test_a_variant_that_is_not_steady_is_reported_and_fails(profiles, monkeypatch,

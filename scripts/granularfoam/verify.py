@@ -85,7 +85,15 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     ``max`` away from the outlet edge, the transition and the top corner,
     ``max_transition`` within TRANSITION of the transition, ``median`` over
     all faces but the top corner.  The finer maximum leaves out the top
-    corner too (with it, every fraction was half of the real one)."""
+    corner too (with it, every fraction was half of the real one).
+
+    ``transition_load``: the wall load within TRANSITION of the transition,
+    as the area-weighted mean sigma_n over the faces below it and over those
+    above it (the wall segments' edges are face edges on every silo mesh),
+    the larger of the two differences.  The face values next to the kink
+    carry an odd-even oscillation of the discretisation, whose amplitude per
+    face does not fall under refinement (docs/numerics.md, Finding 20); the
+    load on the wall there does converge."""
     a = read_wall_profile(coarser)
     ref = read_wall_profile(finer)
     top = _below_top_corner(a, finer)
@@ -93,9 +101,19 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     d = np.abs(a.sigma_n - np.interp(a.z, ref.z, ref.sigma_n)) / scale
     near_t = np.abs(a.z - case_geometry(finer).hopper_height) < TRANSITION
     away = top & (a.z > OUTLET_EDGE) & ~near_t
+    zt = case_geometry(finer).hopper_height
+    load = 0.0
+    for side in (-1.0, 1.0):
+        means = []
+        for p in (a, ref):
+            dz = side * (p.z - zt)
+            m = (dz > 0) & (dz < TRANSITION)
+            means.append(np.sum(p.sigma_n[m] * p.area[m]) / np.sum(p.area[m]))
+        load = max(load, abs(means[0] - means[1]) / scale)
     return {"max": float(d[away].max()),
             "z_of_max": float(a.z[away][np.argmax(d[away])]),
             "max_transition": float(d[top & near_t].max()),
+            "transition_load": float(load),
             "median": float(np.median(d[top]))}
 
 
@@ -140,7 +158,8 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
     for pair, m in result.get("mesh_convergence", {}).items():
         print(f"{pair}: max {100 * m['max']:.2f}% at z = {m['z_of_max']:.3f} m "
               f"(outside the outlet edge z < {OUTLET_EDGE} m and the transition "
-              f"+-{TRANSITION} m), at the transition {100 * m['max_transition']:.2f}%, "
+              f"+-{TRANSITION} m), at the transition {100 * m['max_transition']:.2f}% "
+              f"(its wall load {100 * m['transition_load']:.2f}%), "
               f"median {100 * m['median']:.2f}%")
     if result["not_steady"]:
         print("granularfoam-verify: ended without the steady state (by endTime): "
