@@ -321,7 +321,7 @@ def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
     """The box column as a cavity whose lid is ramped from rest (0 to 1 cm/s
     over 5 s; theta solved), 5 steps of 3 outer correctors each, so that no
     step is converged and a stale gradient would show; with or without
-    ``cache { grad(U); }``.  Returns U, p_rgh and theta at t = 5 s."""
+    ``cache { grad(U); grad(p_rgh); }``.  Returns U, p_rgh and theta at t = 5 s."""
     case = _column(tmp_path / f"cached-{cached}", "box")
     with FoamFile(case / "0" / "U") as f:
         f["boundaryField"]["top"] = {"type": "fixedValue", "value": np.array([0.0, 0.0, 0.0])}
@@ -334,20 +334,23 @@ def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
         cd["deltaT"] = 1
         cd["endTime"] = 5
         cd["writeInterval"] = 5
-        # writes grad(U) if it is in the registry, i.e. if it was cached
-        cd["functions"] = {"gradU": {"type": "writeObjects", "libs": ["utilityFunctionObjects"],
-                                     "objects": ["grad(U)"], "writeControl": "writeTime"}}
+        # writes the gradients that are in the registry, i.e. were cached
+        cd["functions"] = {"grads": {"type": "writeObjects", "libs": ["utilityFunctionObjects"],
+                                     "objects": ["grad(U)", "grad(p_rgh)"],
+                                     "writeControl": "writeTime"}}
     with FoamFile(case / "system" / "fvSolution") as fv:
         fv["PIMPLE"]["nOuterCorrectors"] = 3
         if cached:
-            fv["cache"] = {"grad(U)": True}
+            fv["cache"] = {"grad(U)": True, "grad(p_rgh)": True}
     foam("granularPimpleFoam", case)
     assert (case / "5" / "grad(U)").exists() == cached
+    assert (case / "5" / "grad(p_rgh)").exists() == cached
     return {n: _field(case, "5", n) for n in ("U", "p_rgh", "theta")}
 
 
 def test_cached_grad_U_changes_nothing(tmp_path):
-    """grad(U) cached (fvSolution cache) gives the same fields bit for bit.
+    """grad(U) and grad(p_rgh) cached (fvSolution cache) give the same fields
+    bit for bit.
     The solver updates U's BCs at the start of each step: the matrix assembly
     updates them without marking U as changed, and the cache would then keep
     the previous step's gradient for the first outer corrector (with the lid
