@@ -154,6 +154,9 @@ def test_table_and_summary():
     assert s["speedup_kind"] == "lower_bound_diverged"
     table = bm.format_table(result)
     assert "overhead_ratio = 1.2" in table
+    result["overhead"]["rounds"] = [{"granular": 0.12, "newtonian": 0.1, "ratio": 1.2},
+                                    {"granular": 0.2, "newtonian": 0.1, "ratio": 2.0}]
+    assert "0.12 / 0.1 = 1.2, 0.2 / 0.1 = 2" in bm.format_table(result)
     assert "speedup_to_steady = 500   [LOWER BOUND: the baseline diverged" in table
     assert "parallel_speedup_2 = 1.71   [measured]" in table
     assert "theta = 198 exceeds thetaMax" in table
@@ -174,6 +177,25 @@ def test_json_is_written_atomically_and_strict(tmp_path):
     assert [p.name for p in path.parent.iterdir()] == ["benchmark.json"]
 
 
+def _cost(seconds: float) -> bm.StepCost:
+    return bm.StepCost(solver="x", seconds_per_step=seconds, steps=30, skip=5,
+                       iterations={}, error=None, case="c")
+
+
+def test_overhead_is_the_median_round():
+    """The rounds alternate the two solvers; the ratio reported is the median
+    round's (a nan ratio, e.g. a failed run, counts as the largest)."""
+    rounds = [(_cost(1.5), _cost(1.0), 1.5), (_cost(1.2), _cost(1.0), 1.2),
+              (_cost(2.8), _cost(2.0), 1.4)]
+    g, n, r = bm.median_round(rounds)
+    assert r == 1.4 and g.seconds_per_step == 2.8 and n.seconds_per_step == 2.0
+    assert bm.median_round(rounds[:2])[2] == 1.2                  # lower middle of two
+    assert bm.median_round([rounds[0], (_cost(1.0), _cost(math.nan), math.nan),
+                            rounds[1]])[2] == 1.5
+    with pytest.raises(ValueError):
+        bm.median_round([])
+
+
 def test_command_line_options():
     p = bm.build_parser()
     s = bm.settings_from_args(p.parse_args([]))
@@ -186,6 +208,11 @@ def test_command_line_options():
          "--baseline-budget", "0", "--no-fine-steady"]))
     assert s.skip == {"parallel", "scaling", "overhead"} and s.baseline_budget is None
     assert (s.steps, s.skip_steps, s.scaling_meshes) == (6, 2, ("coarse",))
+    assert s.overhead_rounds == 1
+    assert bm.settings_from_args(p.parse_args([])).overhead_rounds == 3
+    assert bm.settings_from_args(p.parse_args(["--overhead-rounds", "5"])).overhead_rounds == 5
+    with pytest.raises(ValueError, match="--overhead-rounds"):
+        bm.settings_from_args(p.parse_args(["--overhead-rounds", "0"]))
     with pytest.raises(SystemExit):
         p.parse_args(["--skip", "everything"])
     with pytest.raises(ValueError):

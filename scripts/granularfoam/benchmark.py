@@ -716,6 +716,16 @@ class StepCost:
         return asdict(self)
 
 
+def median_round(rounds: Sequence[tuple[StepCost, StepCost, float]]
+                 ) -> tuple[StepCost, StepCost, float]:
+    """The round whose ratio is the median (the lower middle one of an even
+    number; a round with a nan ratio counts as the largest)."""
+    if not rounds:
+        raise ValueError("no rounds")
+    order = sorted(rounds, key=lambda r: math.inf if math.isnan(r[2]) else r[2])
+    return order[(len(order) - 1) // 2]
+
+
 def measure_steps(case: Path, skip: int, label: str, reporter: Reporter,
                   workdir: Path) -> StepCost:
     """Run a short case and measure its CPU seconds per step (ExecutionTime)."""
@@ -749,6 +759,8 @@ class Settings:
     skip: frozenset[str] = frozenset()
     steps: int = 30
     skip_steps: int = 5
+    #: overhead: rounds of (granularPimpleFoam, pimpleFoam), alternating
+    overhead_rounds: int = 3
     baseline_budget: float | None = 600.0
     steady_budget: float | None = None
     baseline_dt: float | None = None
@@ -975,16 +987,25 @@ class Benchmark:
         n_case = newtonian_case(g_case, t, base / "overhead-pimpleFoam", nu)
         self.r.say(f"  state t = {t} s of {rec.case}, dt = {dt:g} s, {self.s.steps} "
                    f"steps, {n_outer} outer correctors, mean nu = {nu:.4g} m2/s")
-        g = measure_steps(g_case, self.s.skip_steps, f"{SOLVER}, {self.s.mesh}", self.r,
-                          self.workdir)
-        n = measure_steps(n_case, self.s.skip_steps,
-                          f"{NEWTONIAN_SOLVER} (nu {nu:.3g}), {self.s.mesh}", self.r,
-                          self.workdir)
+        # The machine's speed drifts by tens of per cent over minutes: the two
+        # solvers take turns, and the ratio is the median of the rounds' ratios
+        rounds: list[tuple[StepCost, StepCost, float]] = []
+        for k in range(self.s.overhead_rounds):
+            tag = f", round {k + 1}/{self.s.overhead_rounds}"
+            g = measure_steps(g_case, self.s.skip_steps, f"{SOLVER}, {self.s.mesh}{tag}",
+                              self.r, self.workdir)
+            n = measure_steps(n_case, self.s.skip_steps,
+                              f"{NEWTONIAN_SOLVER} (nu {nu:.3g}), {self.s.mesh}{tag}",
+                              self.r, self.workdir)
+            rounds.append((g, n, ratio(g.seconds_per_step, n.seconds_per_step)))
+        g, n, value = median_round(rounds)
         cells = cell_count(g_case)
-        out = {"value": ratio(g.seconds_per_step, n.seconds_per_step),
+        out = {"value": value,
                "state_time": float(t), "state_case": rec.case, "dt": dt,
                "steps": self.s.steps, "skip": self.s.skip_steps,
                "outer_correctors": n_outer, "nu_mean": nu, "cells": cells,
+               "rounds": [{"granular": a.seconds_per_step, "newtonian": b.seconds_per_step,
+                           "ratio": r} for a, b, r in rounds],
                "granular": g.to_json(), "newtonian": n.to_json()}
         self.result["overhead"] = out
         self.save()
@@ -1136,6 +1157,10 @@ def format_table(result: dict[str, Any]) -> str:
         lines.append(f"   not measured: {o.get('note')}")
     else:
         lines.append("   skipped")
+    if o and o.get("rounds"):
+        lines.append("   rounds (granular / pimpleFoam s/step = ratio): " + ", ".join(
+            f"{_f(r['granular'], '.4g')} / {_f(r['newtonian'], '.4g')} = "
+            f"{_f(r['ratio'], '.3g')}" for r in o["rounds"]) + "; the median round above")
     lines.append(f"   overhead_ratio = {_f((o or {}).get('value'))}")
 
     lines.append("")
@@ -1247,6 +1272,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="steps of each per-step run (default: 30; --quick 6)")
     p.add_argument("--skip-steps", type=int, default=None,
                    help="first steps left out of the per-step cost (default: 5; --quick 2)")
+    p.add_argument("--overhead-rounds", type=int, default=None,
+                   help="overhead: rounds of the two solvers, alternating; the ratio "
+                        "is the median round's (default: 3; --quick 1)")
     p.add_argument("--baseline-budget", type=_budget, default="600", metavar="SECONDS",
                    help="wall-time budget of the baseline run; 0: none (default: %(default)s)")
     p.add_argument("--steady-budget", type=_budget, default="0", metavar="SECONDS",
@@ -1267,8 +1295,11 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
     skip_steps = args.skip_steps if args.skip_steps is not None else (2 if args.quick else 5)
     if skip_steps < 1 or steps <= skip_steps:
         raise ValueError(f"need 1 <= --skip-steps < --steps, got {skip_steps} and {steps}")
+    rounds = args.overhead_rounds or (1 if args.quick else 3)
+    if args.overhead_rounds is not None and args.overhead_rounds < 1:
+        raise ValueError(f"--overhead-rounds must be >= 1, got {args.overhead_rounds}")
     return Settings(mesh=args.mesh, workdir=args.workdir, quick=args.quick, skip=skip,
-                    steps=steps, skip_steps=skip_steps,
+                    steps=steps, skip_steps=skip_steps, overhead_rounds=rounds,
                     baseline_budget=args.baseline_budget,
                     steady_budget=args.steady_budget, baseline_dt=args.baseline_dt,
                     fine_steady=not args.no_fine_steady, interval=args.interval,
