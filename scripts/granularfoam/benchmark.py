@@ -8,7 +8,9 @@ One run measures, on one mesh (default: standard):
    number of outer correctors: residual control removed), fvSchemes and wall
    boundary conditions; pimpleFoam's fluid is Newtonian with nu = the volume
    average of the state's nu.  pimpleFoam has no gravity (its p is the state's
-   p_rgh): that changes the pressure, not the cost of a step.
+   p_rgh): that changes the pressure, not the cost of a step.  The two take
+   turns for ``--overhead-rounds`` rounds (default 3), and the ratio is the
+   median round's: the machine's speed drifts between runs.
 2. ``speedup_to_steady``: solver wall time from rest to the steady state of
    granularWallStress's criterion with the plain baseline (one stage at a
    fixed dt at Courant number 0.5, ``nOuterCorrectors 1``, everything else the
