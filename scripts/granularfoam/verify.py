@@ -99,9 +99,9 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     top = _below_top_corner(a, finer)
     scale = np.abs(ref.sigma_n[_below_top_corner(ref, finer)]).max()
     d = np.abs(a.sigma_n - np.interp(a.z, ref.z, ref.sigma_n)) / scale
-    near_t = np.abs(a.z - case_geometry(finer).hopper_height) < TRANSITION
-    away = top & (a.z > OUTLET_EDGE) & ~near_t
     zt = case_geometry(finer).hopper_height
+    near_t = np.abs(a.z - zt) < TRANSITION
+    away = top & (a.z > OUTLET_EDGE) & ~near_t
     load = 0.0
     for side in (-1.0, 1.0):
         means = []
