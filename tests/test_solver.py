@@ -323,9 +323,7 @@ def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
     step is converged and a stale gradient would show; with or without
     ``cache { grad(U); grad(p_rgh); }``.  Returns U, p_rgh and theta at t = 5 s."""
     case = _column(tmp_path / f"cached-{cached}", "box")
-    with FoamFile(case / "0" / "U") as f:
-        f["boundaryField"]["top"] = {"type": "fixedValue", "value": np.array([0.0, 0.0, 0.0])}
-    text = (case / "0" / "U").read_text()
+    text = (case / "0" / "U").read_text()        # foamlib cannot write a table BC
     (case / "0" / "U").write_text(re.sub(
         r"top\s*\{[^}]*\}",
         "top { type uniformFixedValue; uniformValue table ((0 (0 0 0)) (5 (0.01 0 0)));"

@@ -1297,9 +1297,10 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
     skip_steps = args.skip_steps if args.skip_steps is not None else (2 if args.quick else 5)
     if skip_steps < 1 or steps <= skip_steps:
         raise ValueError(f"need 1 <= --skip-steps < --steps, got {skip_steps} and {steps}")
-    rounds = args.overhead_rounds or (1 if args.quick else 3)
     if args.overhead_rounds is not None and args.overhead_rounds < 1:
         raise ValueError(f"--overhead-rounds must be >= 1, got {args.overhead_rounds}")
+    rounds = args.overhead_rounds if args.overhead_rounds is not None else (
+        1 if args.quick else 3)
     return Settings(mesh=args.mesh, workdir=args.workdir, quick=args.quick, skip=skip,
                     steps=steps, skip_steps=skip_steps, overhead_rounds=rounds,
                     baseline_budget=args.baseline_budget,
