@@ -227,3 +227,33 @@ def test_transition_grading_shrinks_the_axial_cells_toward_the_transition(tmp_pa
     assert bin_[-1] / bin_[0] == pytest.approx(3.0, rel=1e-6)
     with pytest.raises(ValueError, match="transition_grading"):
         MeshResolution(6, 20, 10, transition_grading=0.5)
+
+
+def test_axial_bump_refines_both_ends_of_the_bin_and_the_hopper(tmp_path):
+    """axial_bump = height of the end cells / height of the middle cells of
+    the bin and of the hopper, symmetric about each middle, the same on the
+    wall as on the axis.  gmsh's Bump size function has exactly this ratio;
+    a cell is its mean over the cell's width, within 10% of it here (30 and
+    40 cells; within 3% on the standard mesh's 80 and 120)."""
+    res = MeshResolution(6, 40, 30, wall_grading=2.0, axial_bump=0.25)
+    g = SiloGeometry()
+    _mesh_and_check(tmp_path / "c", g, res)
+    msh = meshio.read(tmp_path / "c" / "silo.msh")
+    z = np.unique(np.round(msh.points[np.abs(msh.points[:, 0]) < 1e-12][:, 2], 9))
+    dz = np.diff(z)                            # axial heights along the axis
+    hopper, bin_ = dz[:res.n_hopper], dz[res.n_hopper:]
+    assert hopper.sum() == pytest.approx(g.hopper_height)
+    assert bin_.sum() == pytest.approx(g.bin_height)
+    for part in (hopper, bin_):
+        assert part[0] == pytest.approx(part[-1], rel=1e-6)
+        assert part[0] / part[part.size // 2] == pytest.approx(0.25, rel=0.1)
+        assert np.all(np.diff(part[:part.size // 2]) > 0)     # grows to the middle
+    # the wall nodes sit at the axis nodes' heights in the bin
+    wall = msh.points[np.isclose(msh.points[:, 0], g.bin_radius * np.cos(
+        np.radians(g.wedge_angle / 2)), rtol=0, atol=1e-9)]
+    zw = np.unique(np.round(wall[:, 2], 9))
+    assert np.allclose(zw, z[z >= g.hopper_height - 1e-9], atol=1e-8)
+    with pytest.raises(ValueError, match="axial_bump"):
+        MeshResolution(6, 20, 10, axial_bump=0.0)
+    with pytest.raises(ValueError, match="not both"):
+        MeshResolution(6, 20, 10, transition_grading=2.0, axial_bump=0.5)

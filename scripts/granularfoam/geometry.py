@@ -178,7 +178,13 @@ class MeshResolution:
     a geometric progression toward the bin and hopper walls;
     transition_grading: axial height of the cells at the outlet and at the
     top / height of the cells at the bin-hopper transition (>= 1), a
-    geometric progression toward the transition in the bin and in the hopper.
+    geometric progression toward the transition in the bin and in the hopper;
+    axial_bump: axial height of the cells at both ends of the bin (the
+    transition and the top) and of the hopper (the outlet and the
+    transition) / height of the cells in their middle (in (0, 1]), gmsh's
+    Bump distribution (its size function has this ratio; the cells at the
+    ends, means over their width, come within 3% of it on the standard
+    mesh).  Either transition_grading or axial_bump, not both.
     """
 
     n_radial: int
@@ -186,6 +192,7 @@ class MeshResolution:
     n_hopper: int
     wall_grading: float = 1.0
     transition_grading: float = 1.0
+    axial_bump: float = 1.0
     name: str = field(default="custom", compare=False)
 
     def __post_init__(self) -> None:
@@ -198,6 +205,12 @@ class MeshResolution:
             _require_finite(n, v)
             if v < 1:
                 raise ValueError(f"{n} must be >= 1, got {v!r}")
+        _require_finite("axial_bump", self.axial_bump)
+        if not 0 < self.axial_bump <= 1:
+            raise ValueError(f"axial_bump must be in (0, 1], got {self.axial_bump!r}")
+        if self.axial_bump != 1 and self.transition_grading != 1:
+            raise ValueError("give either transition_grading or axial_bump, not both "
+                             f"(got {self.transition_grading!r} and {self.axial_bump!r})")
 
     @classmethod
     def preset(cls, name: str) -> "MeshResolution":

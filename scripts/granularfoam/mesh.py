@@ -98,13 +98,17 @@ def write_silo_msh(path: str | Path, geometry: SiloGeometry,
             geo.mesh.setTransfiniteCurve(line, res.n_radial + 1, "Progression",
                                          res.progression)
         # hopper lines run outlet -> transition (cells shrink toward it), bin
-        # lines transition -> top (cells grow away from it)
-        for line in (hopper_wall, hopper_axis):
-            geo.mesh.setTransfiniteCurve(line, res.n_hopper + 1, "Progression",
-                                         1.0 / res.axial_progression(res.n_hopper))
-        for line in (bin_wall, bin_axis):
-            geo.mesh.setTransfiniteCurve(line, res.n_bin + 1, "Progression",
-                                         res.axial_progression(res.n_bin))
+        # lines transition -> top (cells grow away from it); or a Bump, fine
+        # at both ends of each
+        for lines, n, ratio in (
+                ((hopper_wall, hopper_axis), res.n_hopper,
+                 1.0 / res.axial_progression(res.n_hopper)),
+                ((bin_wall, bin_axis), res.n_bin, res.axial_progression(res.n_bin))):
+            for line in lines:
+                if res.axial_bump != 1:
+                    geo.mesh.setTransfiniteCurve(line, n + 1, "Bump", res.axial_bump)
+                else:
+                    geo.mesh.setTransfiniteCurve(line, n + 1, "Progression", ratio)
         for s in (hopper, bin_):
             geo.mesh.setTransfiniteSurface(s)
             geo.mesh.setRecombine(2, s)
