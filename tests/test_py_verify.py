@@ -39,7 +39,8 @@ def profiles(monkeypatch):
     i_trans = int(np.argmin(abs(z_coarse - 1.0)))  # at the transition
     i_away = int(np.argmin(abs(z_coarse - 1.6)))   # in the bin
     coarse[i_edge] += 600.0      # 20% of max: must not count in "max"
-    coarse[i_trans] += 150.0     # 5%: reported as max_transition
+    coarse[i_trans] += 150.0     # 5%: max_transition, on a face next to the kink
+    coarse[i_trans + 2] += 54.0  # 1.8%: the largest of the window's other faces
     coarse[i_away] += 30.0       # 1%: the max away from the singular points
     coarse[-1] += 900.0          # top-corner face: left out of everything
     fine = smooth(z_fine)
@@ -56,6 +57,10 @@ def test_mesh_difference_separates_the_singular_points(profiles):
     assert m["max"] == pytest.approx(0.01, abs=1e-4)
     assert m["z_of_max"] == pytest.approx(profiles)
     assert m["max_transition"] == pytest.approx(0.05, abs=1e-4)
+    # z = 0.9875 is the coarse face just below the kink (z = 1), 1.0375 the
+    # second one above it
+    assert m["max_kink_faces"] == pytest.approx(0.05, abs=1e-4)
+    assert m["max_beside_kink"] == pytest.approx(0.018, abs=1e-4)
     # the +150 Pa face is one of the two coarse faces below the transition
     # within 0.05 m: their mean load is 75 Pa = 2.5% off
     assert m["transition_load"] == pytest.approx(0.025, abs=2e-4)
@@ -65,6 +70,7 @@ def test_mesh_difference_separates_the_singular_points(profiles):
 def test_mesh_difference_of_a_profile_with_itself_is_zero(profiles):
     m = verify.mesh_difference(Path("fine"), Path("fine"))
     assert m["max"] == 0 and m["max_transition"] == 0 and m["median"] == 0
+    assert m["max_kink_faces"] == 0 and m["max_beside_kink"] == 0
     assert m["transition_load"] == 0
 
 

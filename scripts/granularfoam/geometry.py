@@ -279,9 +279,13 @@ class MeshResolution:
 
 #: Mesh presets.  coarse: CI-sized (transient silo in minutes on 2 cores),
 #: the shear band is under-resolved; standard: >= 8 cells in 10 dp at the wall;
-#: fine: 2x in each direction (4x the cells of standard).
+#: fine: 2x in each direction (4x the cells of standard).  Axially, all three
+#: refine both ends of the bin and of the hopper (axial_bump 0.25): at the
+#: kink the wall cells are then about as high as they are wide, which removes
+#: the odd-even oscillation of sigma_n there (docs/numerics.md, Finding 21).
 PRESETS: dict[str, MeshResolution] = {
-    "coarse": MeshResolution(12, 60, 40, wall_grading=3.0, name="coarse"),
-    "standard": MeshResolution(30, 120, 80, wall_grading=6.0, name="standard"),
-    "fine": MeshResolution(60, 240, 160, wall_grading=6.0, name="fine"),
+    "coarse": MeshResolution(12, 60, 40, wall_grading=3.0, axial_bump=0.25, name="coarse"),
+    "standard": MeshResolution(30, 120, 80, wall_grading=6.0, axial_bump=0.25,
+                               name="standard"),
+    "fine": MeshResolution(60, 240, 160, wall_grading=6.0, axial_bump=0.25, name="fine"),
 }

@@ -83,17 +83,20 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     """Profile of ``coarser`` against ``finer`` (interpolated to the coarser
     mesh's face heights), as fractions of the finer mesh's max sigma_n:
     ``max`` away from the outlet edge, the transition and the top corner,
-    ``max_transition`` within TRANSITION of the transition, ``median`` over
-    all faces but the top corner.  The finer maximum leaves out the top
+    ``max_transition`` within TRANSITION of the transition, and split from
+    it ``max_kink_faces`` at the coarser mesh's two faces next to the kink
+    (one on each side) and ``max_beside_kink`` at the window's other faces,
+    ``median`` over all faces but the top corner.  The faces next to the
+    kink sit on a singular point of a slipping wall (docs/numerics.md,
+    Finding 21): their values grow under refinement, as at the outlet edge.  The finer maximum leaves out the top
     corner too (with it, every fraction was half of the real one).
 
     ``transition_load``: the wall load within TRANSITION of the transition,
-    as the area-weighted mean sigma_n over the faces below it and over those
-    above it (the wall segments' edges are face edges on every silo mesh),
-    the larger of the two differences.  The face values next to the kink
-    carry an odd-even oscillation of the discretisation, whose amplitude per
-    face does not fall under refinement (docs/numerics.md, Finding 20); the
-    load on the wall there does converge."""
+    as the area-weighted mean sigma_n over the faces whose centres lie below
+    it and over those above it, the larger of the two differences.  The face
+    next to the kink on each side carries a defect of the discretisation
+    whose amplitude does not fall under refinement (docs/numerics.md,
+    Findings 20 and 21); the load on the wall there does converge."""
     a = read_wall_profile(coarser)
     ref = read_wall_profile(finer)
     top = _below_top_corner(a, finer)
@@ -102,6 +105,11 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     zt = case_geometry(finer).hopper_height
     near_t = np.abs(a.z - zt) < TRANSITION
     away = top & (a.z > OUTLET_EDGE) & ~near_t
+    kink = np.zeros(a.z.size, dtype=bool)
+    for side in (-1.0, 1.0):
+        dz = side * (a.z - zt)
+        kink[np.flatnonzero(dz > 0)[np.argmin(dz[dz > 0])]] = True
+    beside = top & near_t & ~kink
     load = 0.0
     for side in (-1.0, 1.0):
         means = []
@@ -113,6 +121,8 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     return {"max": float(d[away].max()),
             "z_of_max": float(a.z[away][np.argmax(d[away])]),
             "max_transition": float(d[top & near_t].max()),
+            "max_kink_faces": float(d[kink].max()),
+            "max_beside_kink": float(d[beside].max()),
             "transition_load": float(load),
             "median": float(np.median(d[top]))}
 
@@ -159,7 +169,9 @@ def verify(studies: Sequence[str], workdir: Path, jobs: int = 2,
         print(f"{pair}: max {100 * m['max']:.2f}% at z = {m['z_of_max']:.3f} m "
               f"(outside the outlet edge z < {OUTLET_EDGE} m and the transition "
               f"+-{TRANSITION} m), at the transition {100 * m['max_transition']:.2f}% "
-              f"(its wall load {100 * m['transition_load']:.2f}%), "
+              f"(the faces next to the kink {100 * m['max_kink_faces']:.2f}%, the others "
+              f"{100 * m['max_beside_kink']:.2f}%; its wall load "
+              f"{100 * m['transition_load']:.2f}%), "
               f"median {100 * m['median']:.2f}%")
     if result["not_steady"]:
         print("granularfoam-verify: ended without the steady state (by endTime): "
