@@ -88,15 +88,15 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     (one on each side) and ``max_beside_kink`` at the window's other faces,
     ``median`` over all faces but the top corner.  The faces next to the
     kink sit on a singular point of a slipping wall (docs/numerics.md,
-    Finding 21): their values grow under refinement, as at the outlet edge.  The finer maximum leaves out the top
-    corner too (with it, every fraction was half of the real one).
+    Finding 21): their values grow under refinement.  The finer maximum
+    leaves out the top corner too (with it, every fraction was half of the
+    real one).
 
     ``transition_load``: the wall load within TRANSITION of the transition,
     as the area-weighted mean sigma_n over the faces whose centres lie below
-    it and over those above it, the larger of the two differences.  The face
-    next to the kink on each side carries a defect of the discretisation
-    whose amplitude does not fall under refinement (docs/numerics.md,
-    Findings 20 and 21); the load on the wall there does converge."""
+    it and over those above it, the larger of the two differences: the face
+    values next to the kink do not converge, the load on the wall there
+    does."""
     a = read_wall_profile(coarser)
     ref = read_wall_profile(finer)
     top = _below_top_corner(a, finer)
