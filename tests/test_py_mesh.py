@@ -212,16 +212,22 @@ def test_cli(tmp_path):
     assert "under-resolved" in ok.stderr
 
 
+def _axial_heights(case, g: SiloGeometry, res: MeshResolution):
+    """Mesh ``case``; its msh file, the node heights on the axis, and the
+    axial cell heights there in the hopper and in the bin."""
+    _mesh_and_check(case, g, res)
+    msh = meshio.read(case / "silo.msh")
+    z = np.unique(np.round(msh.points[np.abs(msh.points[:, 0]) < 1e-12][:, 2], 9))
+    dz = np.diff(z)
+    return msh, z, dz[:res.n_hopper], dz[res.n_hopper:]
+
+
 def test_transition_grading_shrinks_the_axial_cells_toward_the_transition(tmp_path):
     """transition_grading = height of the end cells / height of the cells at
     the transition, in the bin and in the hopper, on the wall and the axis."""
     res = MeshResolution(6, 20, 10, wall_grading=2.0, transition_grading=3.0)
     g = SiloGeometry()
-    _mesh_and_check(tmp_path / "c", g, res)
-    msh = meshio.read(tmp_path / "c" / "silo.msh")
-    z = np.unique(np.round(msh.points[np.abs(msh.points[:, 0]) < 1e-12][:, 2], 9))
-    dz = np.diff(z)                            # axial heights along the axis
-    hopper, bin_ = dz[:res.n_hopper], dz[res.n_hopper:]
+    _, _, hopper, bin_ = _axial_heights(tmp_path / "c", g, res)
     assert hopper.sum() == pytest.approx(g.hopper_height)
     assert hopper[0] / hopper[-1] == pytest.approx(3.0, rel=1e-6)
     assert bin_[-1] / bin_[0] == pytest.approx(3.0, rel=1e-6)
@@ -237,11 +243,7 @@ def test_axial_bump_refines_both_ends_of_the_bin_and_the_hopper(tmp_path):
     40 cells; within 3% on the standard mesh's 80 and 120)."""
     res = MeshResolution(6, 40, 30, wall_grading=2.0, axial_bump=0.25)
     g = SiloGeometry()
-    _mesh_and_check(tmp_path / "c", g, res)
-    msh = meshio.read(tmp_path / "c" / "silo.msh")
-    z = np.unique(np.round(msh.points[np.abs(msh.points[:, 0]) < 1e-12][:, 2], 9))
-    dz = np.diff(z)                            # axial heights along the axis
-    hopper, bin_ = dz[:res.n_hopper], dz[res.n_hopper:]
+    msh, z, hopper, bin_ = _axial_heights(tmp_path / "c", g, res)
     assert hopper.sum() == pytest.approx(g.hopper_height)
     assert bin_.sum() == pytest.approx(g.bin_height)
     for part in (hopper, bin_):
