@@ -105,11 +105,7 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
     zt = case_geometry(finer).hopper_height
     near_t = np.abs(a.z - zt) < TRANSITION
     away = top & (a.z > OUTLET_EDGE) & ~near_t
-    kink = np.zeros(a.z.size, dtype=bool)
-    for side in (-1.0, 1.0):
-        dz = side * (a.z - zt)
-        kink[np.flatnonzero(dz > 0)[np.argmin(dz[dz > 0])]] = True
-    beside = top & near_t & ~kink
+    kink = np.zeros(a.z.size, dtype=bool)     # the face next to it, each side
     load = 0.0
     for side in (-1.0, 1.0):
         means = []
@@ -117,7 +113,10 @@ def mesh_difference(coarser: Path, finer: Path) -> dict[str, float]:
             dz = side * (p.z - zt)
             m = (dz > 0) & (dz < TRANSITION)
             means.append(np.sum(p.sigma_n[m] * p.area[m]) / np.sum(p.area[m]))
+            if p is a:
+                kink[np.flatnonzero(dz > 0)[np.argmin(dz[dz > 0])]] = True
         load = max(load, abs(means[0] - means[1]) / scale)
+    beside = top & near_t & ~kink
     return {"max": float(d[away].max()),
             "z_of_max": float(a.z[away][np.argmax(d[away])]),
             "max_transition": float(d[top & near_t].max()),
