@@ -100,16 +100,32 @@ Foam::viscosityModels::granularTemperature::theta() const
 }
 
 
-Foam::tmp<Foam::volScalarField>
-Foam::viscosityModels::granularTemperature::calcNu() const
+void Foam::viscosityModels::granularTemperature::calcNu()
 {
     // nu = min(dp^2 eta0 exp(thetaStar/theta), nuMax), written as
     // dp^2 eta0 exp(min(thetaStar/theta, log(nuMax/(dp^2 eta0)))):
-    // the same number, without overflow in exp for a cold theta
-    const dimensionedScalar nu0(sqr(dp_)*eta0_);
-    const scalar maxExponent = Foam::log(nuMax_.value()/nu0.value());
+    // the same number, without overflow in exp for a cold theta.  In place,
+    // cells and boundary faces in one pass each (the field expression made
+    // four temporary fields per update: docs/performance.md)
+    const volScalarField& th = theta();
+    const scalar nu0 = sqr(dp_.value())*eta0_.value();
+    const scalar maxExponent = Foam::log(nuMax_.value()/nu0);
+    const scalar tStar = thetaStar_.value();
 
-    return nu0*exp(min(thetaStar_/theta(), maxExponent));
+    const auto update = [=](const scalarField& t, scalarField& nu)
+    {
+        forAll(nu, i)
+        {
+            nu[i] = nu0*Foam::exp(min(tStar/t[i], maxExponent));
+        }
+    };
+
+    update(th.primitiveField(), nu_.primitiveFieldRef());
+    volScalarField::Boundary& nuBf = nu_.boundaryFieldRef();
+    forAll(nuBf, patchi)
+    {
+        update(th.boundaryField()[patchi], nuBf[patchi]);
+    }
 }
 
 
@@ -152,7 +168,7 @@ Foam::viscosityModels::granularTemperature::granularTemperature
         nu_.writeOpt() = IOobject::AUTO_WRITE;
     }
 
-    nu_ = calcNu();
+    calcNu();
 }
 
 

@@ -126,8 +126,8 @@ class granularTemperature
         //- The granular temperature, checked: exists and is > 0
         const volScalarField& theta() const;
 
-        //- Calculate and return the viscosity
-        tmp<volScalarField> calcNu() const;
+        //- Calculate the viscosity from the current theta, in place
+        void calcNu();
 
 
 public:
@@ -187,7 +187,7 @@ public:
         //- Correct the laminar viscosity from the current theta
         virtual void correct()
         {
-            nu_ = calcNu();
+            calcNu();
         }
 
         //- Read transportProperties dictionary
