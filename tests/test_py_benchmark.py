@@ -9,7 +9,9 @@ import io
 import json
 import math
 import re
+import shutil
 import subprocess
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -17,7 +19,7 @@ from foamlib import FoamCase, FoamFile
 
 from conftest import REPO
 from granularfoam import benchmark as bm
-from granularfoam.case import setup_silo_case
+from granularfoam.case import read_case_parameters, setup_silo_case, template_dir
 
 LAST_LINE = re.compile(r"^overhead_ratio (\S+) speedup_to_steady (\S+) "
                        r"parallel_speedup_2 (\S+)$")
@@ -294,6 +296,7 @@ def test_a_baseline_steady_at_another_profile_is_a_lower_bound(tmp_path, monkeyp
     base = bm.RunRecord("baseline", "coarse", "baseline", 1, "steady", 40.0, 40.0, 4.0,
                         case="coarse/baseline-np1")
     monkeypatch.setattr(bench, "tutorial_run", lambda mesh, ranks=1: ref)
+    monkeypatch.setattr(bench, "small_step_run", lambda mesh: None)
     monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: base)
     monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.5)
     sp = bench.speedup()
@@ -304,3 +307,48 @@ def test_a_baseline_steady_at_another_profile_is_a_lower_bound(tmp_path, monkeyp
     monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.002)
     sp = bench.speedup()
     assert sp["kind"] == "measured" and sp["value"] == pytest.approx(4.0 / 300.0)
+
+
+def test_the_baseline_is_projected_to_the_earlier_steady_time(tmp_path, monkeypatch):
+    """A default with a larger dt after the start-up reaches its steady state
+    later in simulated time (t = 685 s) than the run at the start-up dt
+    throughout (542 s): the baseline that stopped short is projected to 542 s,
+    not to 685 s, and the small-dt run's own speedup is reported."""
+    bench = bm.Benchmark(bm.Settings(mesh="coarse", workdir=tmp_path),
+                         bm.Reporter(io.StringIO()))
+    ref = bm.RunRecord("default", "coarse", "default", 1, "steady", 685.0, 685.0, 100.0,
+                       dt=5.0, courant_max=50.0, case="coarse/default-np1")
+    small = bm.RunRecord("startupdt", "coarse", "startupdt", 1, "steady", 542.0, 542.0,
+                         190.0, dt=2.0, case="coarse/startupdt-np1")
+    base = bm.RunRecord("baseline", "coarse", "baseline", 1, "budget", 60.0, None, 120.0,
+                        case="coarse/baseline-np1")
+    monkeypatch.setattr(bench, "tutorial_run", lambda mesh, ranks=1: ref)
+    monkeypatch.setattr(bench, "small_step_run", lambda mesh: small)
+    monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: base)
+    monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.001)
+    sp = bench.speedup()
+    assert sp["projection_time"] == 542.0 and sp["target_time"] == 685.0
+    assert sp["kind"] == "projected_budget"
+    assert sp["baseline_wall_to_target"] == pytest.approx(120.0 * 542.0 / 60.0)
+    assert sp["value"] == pytest.approx(120.0 * 542.0 / 60.0 / 100.0)
+    assert sp["small_step"]["speedup"] == pytest.approx(1.9)
+    table = bm.format_table(bench.result)
+    assert "baseline wall to t = 542 s: 1084.0 s (projected)" in table
+    assert "start-up dt 2 s: 1.9 times faster" in table
+    # a small-dt run that is not steady leaves the projection at the default's
+    monkeypatch.setattr(bench, "small_step_run",
+                        lambda mesh: replace(small, status="budget", steady_time=None))
+    assert bench.speedup()["projection_time"] == 685.0
+
+
+def test_startup_delta_t_only_when_the_tutorial_steps_on_larger(tmp_path, monkeypatch):
+    """startup_delta_t: caseParameters' startupDeltaT if controlDict's deltaT
+    is larger, else None."""
+    case = tmp_path / "silo"
+    shutil.copytree(template_dir(), case)
+    monkeypatch.setattr(bm, "template_dir", lambda: case)
+    startup = float(read_case_parameters(case)["startupDeltaT"])
+    for dt, expected in ((startup, None), (2.5 * startup, startup)):
+        with FoamFile(case / "system" / "controlDict") as f:
+            f["deltaT"] = dt
+        assert bm.startup_delta_t() == expected

@@ -19,8 +19,11 @@ One run measures, on one mesh (default: standard):
    within 1% (:func:`granularfoam.verify.profile_difference`).  The baseline
    runs within a wall-time budget; if it diverges or runs out of budget, its
    time to steady is projected (its wall time per simulated second times the
-   tutorial method's steady time) and the speedup is reported as a lower
-   bound.
+   projection time) and the speedup is reported as a lower bound.  The
+   projection time is the tutorial method's steady time or, if the tutorial
+   steps on with a larger dt after its start-up, the earlier steady time of
+   the tutorial run with every step at the start-up dt (run too, and
+   reported: a large dt reaches the steady state later in simulated time).
 3. ``parallel_speedup_2``: the tutorial's method to steady on 1 rank over 2
    ranks (Allrun -np 2: scotch decomposition).
 4. Cost scaling over coarse, standard and fine: seconds per step (a short
@@ -628,21 +631,36 @@ def _record(name: str, mesh: str, method: str, ranks: int, case: Path,
 
 def run_tutorial(workdir: Path, mesh: str, ranks: int, reporter: Reporter,
                  end_time: float | None = None, budget: float | None = None,
-                 label: str | None = None) -> RunRecord:
+                 label: str | None = None, delta_t: float | None = None,
+                 name: str = "default") -> RunRecord:
     """The tutorial's method: a fresh copy of the tutorial in
-    ``workdir/<mesh>/default-np<ranks>``, its ``./Allrun -mesh M -np N``
-    (from rest to the steady state, or to ``end_time``)."""
-    case = _fresh_tutorial(workdir / mesh / f"default-np{ranks}")
+    ``workdir/<mesh>/<name>-np<ranks>``, its ``./Allrun -mesh M -np N``
+    (from rest to the steady state, or to ``end_time``).  ``delta_t``: the
+    controlDict's deltaT (the step after the start-up stage) set to it."""
+    case = _fresh_tutorial(workdir / mesh / f"{name}-np{ranks}")
     if end_time is not None:
         truncate(case, end_time)
-    label = label or f"default method, {mesh}, {ranks} rank{'s' if ranks > 1 else ''}"
+    if delta_t is not None:
+        with FoamFile(case / "system" / "controlDict") as f:
+            f["deltaT"] = delta_t
+    label = label or f"{name} method, {mesh}, {ranks} rank{'s' if ranks > 1 else ''}"
     out = case / "log.Allrun"
     code, _ = _run_watched(["./Allrun", "-mesh", mesh, "-np", str(ranks)], case, out,
                            lambda: _stage_logs(case), label, reporter, budget)
-    rec = _record("default", mesh, "default", ranks, case, _stage_logs(case), code,
-                  workdir, out)
+    rec = _record(name, mesh, name, ranks, case, _stage_logs(case), code, workdir, out)
     _report_record(reporter, label, rec)
     return rec
+
+
+def startup_delta_t() -> float | None:
+    """The tutorial's start-up dt (caseParameters startupDeltaT) if its later
+    dt (controlDict deltaT) is larger, else None (the whole run is at one dt)."""
+    params = read_case_parameters(template_dir())
+    if "startupDeltaT" not in params:
+        return None
+    dt0 = float(params["startupDeltaT"])
+    dt = float(FoamFile(template_dir() / "system" / "controlDict")["deltaT"])
+    return dt0 if dt > dt0 * (1 + 1e-9) else None
 
 
 def baseline_dt(record: RunRecord, courant: float = BASELINE_COURANT) -> float | None:
@@ -866,6 +884,24 @@ class Benchmark:
             self.save()
         return self.runs[key]
 
+    def small_step_run(self, mesh: str) -> RunRecord | None:
+        """The tutorial with every step at its start-up dt, on 1 rank, if the
+        tutorial steps on with a larger one (None otherwise).  Its steady time
+        is the closer to the physical transient: the baseline's projection
+        goes to the earlier of the two steady times, not to the later one that
+        a large dt reaches (the slow outer iteration, docs/numerics.md)."""
+        dt0 = startup_delta_t()
+        if dt0 is None:
+            return None
+        key = f"{mesh}/startupdt-np1"
+        if key not in self.runs:
+            self.runs[key] = run_tutorial(
+                self.workdir, mesh, 1, self.r, end_time=self._end_time(),
+                budget=self.s.steady_budget, delta_t=dt0, name="startupdt",
+                label=f"the tutorial at dt {dt0:g} s throughout, {mesh}, 1 rank")
+            self.save()
+        return self.runs[key]
+
     # -- parts --------------------------------------------------------------
     def speedup(self) -> dict[str, Any]:
         """Part 2: the baseline against the tutorial's method, 1 rank."""
@@ -888,6 +924,17 @@ class Benchmark:
             self.result["speedup"] = out
             self.save()
             return out
+        small = self.small_step_run(self.s.mesh)
+        projection = target
+        if small is not None:
+            out["small_step"] = {"dt": small.dt, "status": small.status,
+                                 "steady_time": small.steady_time, "wall": small.wall}
+            if small.status == "steady" and small.steady_time is not None:
+                projection = min(target, small.steady_time)
+                out["small_step"]["speedup"] = ratio(small.wall, ref.wall)
+                out["small_step"]["profile_difference"] = _profile_difference(
+                    self.workdir / ref.case, self.workdir / small.case)
+        out["projection_time"] = projection
         base = run_baseline(self.workdir, self.s.mesh,
                             self.workdir / self.s.mesh / "default-np1", dt, self.r,
                             self.s.baseline_budget, end_time=self._end_time())
@@ -900,9 +947,9 @@ class Benchmark:
         if wrong:
             # its criterion was met by another profile: it has not reached the
             # steady state of the default method, like a run that diverged
-            base_wall, kind = wall_to(replace(base, status="diverged"), target)
+            base_wall, kind = wall_to(replace(base, status="diverged"), projection)
         else:
-            base_wall, kind = wall_to(base, target)
+            base_wall, kind = wall_to(base, projection)
         default_wall, _ = wall_to(ref, target)
         value = ratio(base_wall, default_wall)
         if kind == "projected":
@@ -1096,7 +1143,7 @@ def summary(result: dict[str, Any]) -> dict[str, Any]:
 _KIND_NOTE = {
     "measured": "measured",
     "projected_budget": "PROJECTED: the baseline ran out of its wall-time budget; its "
-                        "time to steady = wall per simulated second x the default's steady time",
+                        "time to steady = wall per simulated second x the projection time",
     "lower_bound_diverged": "LOWER BOUND: the baseline diverged (never reaches the steady "
                             "state); projected from its wall per simulated second",
     "lower_bound_wrong_profile": "LOWER BOUND: the baseline met the steady criterion with a "
@@ -1173,6 +1220,7 @@ def format_table(result: dict[str, Any]) -> str:
     if sp:
         lines.append(head)
         for key, name in ((f"{result.get('mesh')}/default-np1", "default"),
+                          (f"{result.get('mesh')}/startupdt-np1", "small dt"),
                           (f"{result.get('mesh')}/baseline-np1", "baseline")):
             r = runs.get(key)
             if r:
@@ -1182,9 +1230,16 @@ def format_table(result: dict[str, Any]) -> str:
                              + (f"   {r['reason']}" if r.get("reason") else ""))
         if sp.get("baseline_wall_to_target") is not None:
             measured = (sp.get("kind") or "").removeprefix("quick_") == "measured"
-            lines.append(f"   baseline wall to t = {_f(sp.get('target_time'), 'g')} s: "
+            lines.append(f"   baseline wall to t = "
+                         f"{_f(sp.get('projection_time', sp.get('target_time')), 'g')} s: "
                          f"{_f(sp.get('baseline_wall_to_target'), '.1f')} s"
                          + ("" if measured else " (projected)"))
+        small = sp.get("small_step") or {}
+        if small.get("speedup") is not None:
+            lines.append(f"   the default against every step at the start-up dt "
+                         f"{_f(small.get('dt'), 'g')} s: {_f(small['speedup'], '.3g')} times "
+                         f"faster, steady profiles differ by "
+                         f"{100 * (small.get('profile_difference') or math.nan):.3f}%")
         if sp.get("profile_difference") is not None:
             ok = "within" if sp.get("same_profile") else "NOT within"
             lines.append(f"   steady profiles differ by {100 * sp['profile_difference']:.3f}% "
