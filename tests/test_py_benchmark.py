@@ -352,3 +352,34 @@ def test_startup_delta_t_only_when_the_tutorial_steps_on_larger(tmp_path, monkey
         with FoamFile(case / "system" / "controlDict") as f:
             f["deltaT"] = dt
         assert bm.startup_delta_t() == expected
+
+
+def test_parallel_rounds_take_the_median_round(tmp_path, monkeypatch):
+    """Three rounds of 1 and 2 ranks: each round's ratio is reported, the
+    speedup is the median round's, the first 1-rank run is the one the other
+    parts use, and the profiles of every 2-rank run are compared with it."""
+    bench = bm.Benchmark(bm.Settings(mesh="coarse", workdir=tmp_path, parallel_rounds=3),
+                         bm.Reporter(io.StringIO()))
+    walls = {(1, 0): 100.0, (2, 0): 50.0, (1, 1): 120.0, (2, 1): 80.0,
+             (1, 2): 90.0, (2, 2): 60.0}
+    calls = []
+
+    def run(mesh, ranks=1, round_=0):
+        calls.append((ranks, round_))
+        return bm.RunRecord("default", mesh, "default", ranks, "steady", 480.0, 480.0,
+                            walls[ranks, round_], case=f"coarse/np{ranks}-{round_}")
+
+    compared = []
+    monkeypatch.setattr(bench, "tutorial_run", run)
+    monkeypatch.setattr(bm, "_profile_difference",
+                        lambda case, reference: compared.append((case.name, reference.name))
+                        or 1e-6)
+    pa = bench.parallel()
+    assert [r["value"] for r in pa["rounds"]] == pytest.approx([2.0, 1.5, 1.5])
+    assert pa["value"] == pytest.approx(1.5) and pa["kind"] == "measured"
+    assert (pa["wall_1"], pa["wall_2"]) in ((120.0, 80.0), (90.0, 60.0))
+    assert sorted(calls) == [(1, 0), (1, 1), (1, 2), (2, 0), (2, 1), (2, 2)]
+    assert compared == [("np2-0", "np1-0"), ("np2-1", "np1-0"), ("np2-2", "np1-0")]
+    assert pa["same_profile"] is True
+    table = bm.format_table(bench.result)
+    assert "rounds (1 rank / 2 ranks wall = ratio): 100.0 / 50.0 = 2, " in table

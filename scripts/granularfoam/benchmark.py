@@ -25,7 +25,9 @@ One run measures, on one mesh (default: standard):
    the tutorial run with every step at the start-up dt (run too, and
    reported: a large dt reaches the steady state later in simulated time).
 3. ``parallel_speedup_2``: the tutorial's method to steady on 1 rank over 2
-   ranks (Allrun -np 2: scotch decomposition).
+   ranks (Allrun -np 2: scotch decomposition).  The two take turns for
+   ``--parallel-rounds`` rounds (default 2), and the speedup is the median
+   round's (the lower one of two).
 4. Cost scaling over coarse, standard and fine: seconds per step (a short
    run from rest), per cell, and the time to steady.
 
@@ -632,12 +634,12 @@ def _record(name: str, mesh: str, method: str, ranks: int, case: Path,
 def run_tutorial(workdir: Path, mesh: str, ranks: int, reporter: Reporter,
                  end_time: float | None = None, budget: float | None = None,
                  label: str | None = None, delta_t: float | None = None,
-                 name: str = "default") -> RunRecord:
+                 name: str = "default", tag: str = "") -> RunRecord:
     """The tutorial's method: a fresh copy of the tutorial in
-    ``workdir/<mesh>/<name>-np<ranks>``, its ``./Allrun -mesh M -np N``
+    ``workdir/<mesh>/<name>-np<ranks><tag>``, its ``./Allrun -mesh M -np N``
     (from rest to the steady state, or to ``end_time``).  ``delta_t``: the
     controlDict's deltaT (the step after the start-up stage) set to it."""
-    case = _fresh_tutorial(workdir / mesh / f"{name}-np{ranks}")
+    case = _fresh_tutorial(workdir / mesh / f"{name}-np{ranks}{tag}")
     if end_time is not None:
         truncate(case, end_time)
     if delta_t is not None:
@@ -781,6 +783,8 @@ class Settings:
     skip_steps: int = 5
     #: overhead: rounds of (granularPimpleFoam, pimpleFoam), alternating
     overhead_rounds: int = 3
+    #: parallel: rounds of (1 rank, 2 ranks) runs to steady, alternating
+    parallel_rounds: int = 2
     baseline_budget: float | None = 600.0
     steady_budget: float | None = None
     baseline_dt: float | None = None
@@ -875,12 +879,18 @@ class Benchmark:
     def _end_time(self) -> float | None:
         return self.s.quick_time if self.s.quick else None
 
-    def tutorial_run(self, mesh: str, ranks: int = 1) -> RunRecord:
-        key = f"{mesh}/default-np{ranks}"
+    def tutorial_run(self, mesh: str, ranks: int = 1, round_: int = 0) -> RunRecord:
+        """The tutorial's method on ``ranks`` ranks (``round_`` > 0: a repeat,
+        in its own folder ``default-np<ranks>-r<round_ + 1>``)."""
+        tag = f"-r{round_ + 1}" if round_ else ""
+        key = f"{mesh}/default-np{ranks}{tag}"
         if key not in self.runs:
+            label = (f"default method, {mesh}, {ranks} rank{'s' if ranks > 1 else ''}"
+                     + (f", round {round_ + 1}" if round_ else ""))
             self.runs[key] = run_tutorial(self.workdir, mesh, ranks, self.r,
                                           end_time=self._end_time(),
-                                          budget=self.s.steady_budget)
+                                          budget=self.s.steady_budget, label=label,
+                                          tag=tag)
             self.save()
         return self.runs[key]
 
@@ -981,17 +991,37 @@ class Benchmark:
             self.result["parallel"] = out
             self.save()
             return out
-        two = self.tutorial_run(self.s.mesh, PARALLEL_RANKS)
-        w1, _ = wall_to(one, target)
-        w2, kind = wall_to(two, target)
-        diff = None
-        if one.status in ("steady", "ended") and two.status in ("steady", "ended"):
-            diff = _profile_difference(self.workdir / two.case, self.workdir / one.case)
-        out = {"value": ratio(w1, w2), "kind": ("quick_" if self.s.quick else "") + kind,
-               "wall_1": w1, "wall_2": w2, "target_time": target,
-               "status_1": one.status, "status_2": two.status,
+        # The machine's speed drifts by tens of per cent over minutes: 1 and 2
+        # ranks take turns for parallel_rounds rounds (the first 1-rank run is
+        # the speedup part's), and the speedup is the median round's
+        rounds: list[dict[str, Any]] = []
+        for k in range(self.s.parallel_rounds):
+            one_k = one if k == 0 else self.tutorial_run(self.s.mesh, 1, k)
+            two_k = (self.tutorial_run(self.s.mesh, PARALLEL_RANKS) if k == 0
+                     else self.tutorial_run(self.s.mesh, PARALLEL_RANKS, k))
+            w1, _ = wall_to(one_k, target)
+            w2, kind = wall_to(two_k, target)
+            diff = None
+            if one_k.status in ("steady", "ended") and two_k.status in ("steady", "ended"):
+                diff = _profile_difference(self.workdir / two_k.case,
+                                           self.workdir / one.case)
+            rounds.append({"wall_1": w1, "wall_2": w2, "kind": kind,
+                           "value": ratio(w1, w2), "profile_difference": diff,
+                           "status_1": one_k.status, "status_2": two_k.status})
+            if not math.isfinite(rounds[-1]["value"]):
+                break                     # a run that failed: no more rounds
+        finite = sorted((r for r in rounds if math.isfinite(r["value"])),
+                        key=lambda r: r["value"])
+        mid = finite[(len(finite) - 1) // 2] if finite else rounds[0]
+        diffs = [r["profile_difference"] for r in rounds
+                 if r["profile_difference"] is not None]
+        diff = max(diffs) if diffs else None
+        out = {"value": mid["value"], "kind": ("quick_" if self.s.quick else "") + mid["kind"],
+               "wall_1": mid["wall_1"], "wall_2": mid["wall_2"], "target_time": target,
+               "status_1": mid["status_1"], "status_2": mid["status_2"],
                "profile_difference": diff,
-               "same_profile": None if diff is None else diff <= PROFILE_TOLERANCE}
+               "same_profile": None if diff is None else diff <= PROFILE_TOLERANCE,
+               "rounds": rounds}
         self.result["parallel"] = out
         self.save()
         return out
@@ -1257,6 +1287,10 @@ def format_table(result: dict[str, Any]) -> str:
             lines.append(f"   {ranks} rank{'s' if ranks > 1 else ' '} {r.get('status', '-'):<9} "
                          f"steady t {_f(r.get('steady_time'), 'g'):>8}  "
                          f"wall {_f(pa.get(key), '.1f'):>8} s")
+        if len(pa.get("rounds") or []) > 1:
+            lines.append("   rounds (1 rank / 2 ranks wall = ratio): " + ", ".join(
+                f"{_f(r['wall_1'], '.1f')} / {_f(r['wall_2'], '.1f')} = {_f(r['value'], '.3g')}"
+                for r in pa["rounds"]) + "; the median round above")
         if pa.get("profile_difference") is not None:
             lines.append(f"   profiles 2 ranks vs 1 differ by {100 * pa['profile_difference']:.2g}%")
         _note_and_value(lines, "parallel_speedup_2", pa)
@@ -1332,6 +1366,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overhead-rounds", type=int, default=None,
                    help="overhead: rounds of the two solvers, alternating; the ratio "
                         "is the median round's (default: 3; --quick 1)")
+    p.add_argument("--parallel-rounds", type=int, default=None,
+                   help="parallel: rounds of runs to steady on 1 and on 2 ranks, "
+                        "alternating; the speedup is the median round's (default: 2; "
+                        "--quick 1)")
     p.add_argument("--baseline-budget", type=_budget, default="600", metavar="SECONDS",
                    help="wall-time budget of the baseline run; 0: none (default: %(default)s)")
     p.add_argument("--steady-budget", type=_budget, default="0", metavar="SECONDS",
@@ -1356,8 +1394,13 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
         raise ValueError(f"--overhead-rounds must be >= 1, got {args.overhead_rounds}")
     rounds = args.overhead_rounds if args.overhead_rounds is not None else (
         1 if args.quick else 3)
+    if args.parallel_rounds is not None and args.parallel_rounds < 1:
+        raise ValueError(f"--parallel-rounds must be >= 1, got {args.parallel_rounds}")
+    parallel_rounds = args.parallel_rounds if args.parallel_rounds is not None else (
+        1 if args.quick else 2)
     return Settings(mesh=args.mesh, workdir=args.workdir, quick=args.quick, skip=skip,
                     steps=steps, skip_steps=skip_steps, overhead_rounds=rounds,
+                    parallel_rounds=parallel_rounds,
                     baseline_budget=args.baseline_budget,
                     steady_budget=args.steady_budget, baseline_dt=args.baseline_dt,
                     fine_steady=not args.no_fine_steady, interval=args.interval,
