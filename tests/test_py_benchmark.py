@@ -286,6 +286,16 @@ def test_parts_give_nan_when_the_default_method_is_not_steady(tmp_path, monkeypa
     assert json.loads((tmp_path / "benchmark.json").read_text())["speedup"]["value"] is None
 
 
+def _mock_speedup_runs(monkeypatch, bench, ref, small, base, difference):
+    """The speedup part's runs replaced by records: the default ``ref``, the
+    start-up-dt run ``small`` (None: not run), the baseline ``base``, and
+    every profile difference ``difference``."""
+    monkeypatch.setattr(bench, "tutorial_run", lambda mesh, ranks=1: ref)
+    monkeypatch.setattr(bench, "small_step_run", lambda mesh: small)
+    monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: base)
+    monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: difference)
+
+
 def test_a_baseline_steady_at_another_profile_is_a_lower_bound(tmp_path, monkeypatch):
     """The baseline's criterion met with a profile 50% off: not the steady
     state; its time is projected and the kind says it is a lower bound."""
@@ -295,10 +305,7 @@ def test_a_baseline_steady_at_another_profile_is_a_lower_bound(tmp_path, monkeyp
                        dt=0.5, courant_max=1.5, case="coarse/default-np1")
     base = bm.RunRecord("baseline", "coarse", "baseline", 1, "steady", 40.0, 40.0, 4.0,
                         case="coarse/baseline-np1")
-    monkeypatch.setattr(bench, "tutorial_run", lambda mesh, ranks=1: ref)
-    monkeypatch.setattr(bench, "small_step_run", lambda mesh: None)
-    monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: base)
-    monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.5)
+    _mock_speedup_runs(monkeypatch, bench, ref, None, base, 0.5)
     sp = bench.speedup()
     assert sp["baseline_dt"] == pytest.approx(0.1667)
     assert sp["kind"] == "lower_bound_wrong_profile" and sp["same_profile"] is False
@@ -322,10 +329,7 @@ def test_the_baseline_is_projected_to_the_earlier_steady_time(tmp_path, monkeypa
                          190.0, dt=2.0, case="coarse/startupdt-np1")
     base = bm.RunRecord("baseline", "coarse", "baseline", 1, "budget", 60.0, None, 120.0,
                         case="coarse/baseline-np1")
-    monkeypatch.setattr(bench, "tutorial_run", lambda mesh, ranks=1: ref)
-    monkeypatch.setattr(bench, "small_step_run", lambda mesh: small)
-    monkeypatch.setattr(bm, "run_baseline", lambda *a, **k: base)
-    monkeypatch.setattr(bm, "_profile_difference", lambda case, reference: 0.001)
+    _mock_speedup_runs(monkeypatch, bench, ref, small, base, 0.001)
     sp = bench.speedup()
     assert sp["projection_time"] == 542.0 and sp["target_time"] == 685.0
     assert sp["kind"] == "projected_budget"
