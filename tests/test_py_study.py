@@ -18,6 +18,7 @@ import pytest
 from scipy.optimize import brentq
 
 from granularfoam import study, sweep
+from granularfoam.case import read_case_parameters, template_dir
 from granularfoam.results import read_table
 from granularfoam.runs import END_DIVIDER
 from granularfoam.study import (PlanItem, StudyInputError, make_plan, parse_studies,
@@ -98,7 +99,10 @@ def test_plan_runs_each_distinct_case_once():
     assert by["shearband", 10] == by["slip", 0.1] == "slipRatio-0.1"
     assert plan.variant("thetaStar-20_slipRatio-0.1").parameters == \
         {"thetaStar": 20.0, "slipRatio": 0.1}
-    assert plan.variant("vout-0.01").control == {}          # 10 s writes hit them all
+    # 10 s writes hit them all; the transient steps at the start-up dt throughout
+    startup_dt = float(read_case_parameters(template_dir())["startupDeltaT"])
+    assert plan.variant("vout-0.01").control == {"deltaT": startup_dt}
+    assert plan.variant("reference").control == {}
     assert names[0] == "vout-0.01"                           # the slowest first
 
 

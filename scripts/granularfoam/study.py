@@ -7,7 +7,8 @@ Every run is the silo tutorial with Table 1, except the swept parameter:
 - ``vout``: outlet velocity 1 ... 10 cm/s (Figs. 10-11); the top's plug
   inflow follows;
 - ``transient``: vout ramped from 0 to 1 cm/s over 20 s from rest; the wall
-  stress at t = 10, 20, 40, 80, 400 s (Fig. 12);
+  stress at t = 10, 20, 40, 80, 400 s (Fig. 12), with every step at the
+  start-up dt (:func:`transient_control`);
 - ``shearband``: thetaStar 5 ... 30 at lambda/dp = 0.1 (Fig. 4); the shear
   band width is measured in every steady run, so its dependence on
   lambda/dp comes from the ``slip`` study.
@@ -235,6 +236,22 @@ def check_snapshot_time(t: float, parameters: Mapping[str, Any],
             f"(steps of {dt0:g} s to t = {t_start:g} s, then of {dt:g} s)")
 
 
+def transient_control(parameters: Mapping[str, Any],
+                      control: Mapping[str, Any]) -> dict[str, Any]:
+    """controlDict overrides of the transient's run: after the start-up it
+    keeps stepping at the start-up dt (if that is the smaller), unless the
+    overrides set deltaT.  The tutorial's larger dt after the start-up is for
+    the steady state, not for a time-resolved transient: at t = 80 s it moved
+    the coarse mesh's sigma_n by 4% of its maximum (docs/numerics.md,
+    Finding 22)."""
+    ctrl = dict(control)
+    if "deltaT" not in ctrl:
+        dt0 = float(parameters["startupDeltaT"])
+        if dt0 < float(_template_control("deltaT")):
+            ctrl["deltaT"] = dt0
+    return ctrl
+
+
 def check_control(control: Mapping[str, Any]) -> None:
     """controlDict overrides: only entries the tutorial's controlDict has."""
     ctrl = FoamFile(template_dir() / "system" / "controlDict")
@@ -301,13 +318,15 @@ def make_plan(studies: Mapping[str, Study], mesh: str = "coarse",
             params[name] = p
             items.append(PlanItem(s.name, v, name, v if s.name == "transient" else None))
             if s.name == "transient":
-                check_snapshot_time(v, {**template, **base, **s.overrides(v)}, control)
+                full = {**template, **base, **s.overrides(v)}
+                check_snapshot_time(v, full, transient_control(full, control))
                 snapshots.setdefault(name, set()).add(v)
     interval = float(control.get("writeInterval", _template_control("writeInterval")))
     variants = []
     for name, p in params.items():
         ctrl = dict(control)
         if name in snapshots:
+            ctrl = transient_control({**template, **p}, control)
             w = _gcd_interval(snapshots[name], interval)
             if not math.isclose(w, interval):
                 ctrl["writeInterval"] = w
