@@ -30,15 +30,14 @@
         }
     }
 
-    // Heating nu |gd|^2 is explicit.  Cooling mu max(p, 0) |gd| is implicit,
-    // as (mu max(p, 0) |gd|/theta_k) theta, which keeps theta positive.
     // linearisedHeating: H(theta) ~ H(theta_k) + H'(theta_k)(theta - theta_k),
     // with H' = -H thetaStar/theta^2 <= 0, the derivative of the uncapped
     // exponential also where nu sits at nuMax: with the cap's zero
     // derivative, a cell leaving the cap got the whole of nuMax |gd|^2
     // explicitly and theta jumped past thetaMax in one solve
     // (docs/numerics.md, Finding 15).  At convergence theta = theta_k and the
-    // two parts cancel.  So the source is Su + Sp theta with
+    // two parts cancel.  With the cooling as in the header, the source is
+    // Su + Sp theta with
     //   Sp = -(mu max(p, 0) |gd|/theta_k + H thetaStar/theta_k^2),
     //   Su = H + H thetaStar/theta_k.
     const tmp<volScalarField> tnu(laminarTransport.nu());
