@@ -387,3 +387,17 @@ def test_parallel_rounds_take_the_median_round(tmp_path, monkeypatch):
     assert pa["same_profile"] is True
     table = bm.format_table(bench.result)
     assert "rounds (1 rank / 2 ranks wall = ratio): 100.0 / 50.0 = 2, " in table
+
+
+def test_the_quick_runs_end_after_five_start_up_steps():
+    """--quick without --quick-time ends its runs after QUICK_STEPS steps of
+    the tutorial's start-up dt (a fixed 1 s, shorter than the 2 s step, ran
+    no step at all); --quick-time overrides it."""
+    startup = float(read_case_parameters(template_dir())["startupDeltaT"])
+    bench = bm.Benchmark(bm.Settings(mesh="coarse", quick=True), bm.Reporter(io.StringIO()))
+    assert bench._end_time() == pytest.approx(bm.QUICK_STEPS * startup)
+    assert bench._end_time() >= startup
+    quick = bm.Benchmark(bm.Settings(mesh="coarse", quick=True, quick_time=3.0),
+                         bm.Reporter(io.StringIO()))
+    assert quick._end_time() == 3.0
+    assert bm.Benchmark(bm.Settings(mesh="coarse"), bm.Reporter(io.StringIO()))._end_time() is None

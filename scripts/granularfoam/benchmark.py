@@ -654,6 +654,22 @@ def run_tutorial(workdir: Path, mesh: str, ranks: int, reporter: Reporter,
     return rec
 
 
+#: --quick: the runs "to steady" end after this many start-up steps
+QUICK_STEPS = 5
+
+
+def quick_end_time(quick_time: float | None) -> float:
+    """The end time of the --quick runs: ``quick_time``, or QUICK_STEPS steps
+    of the tutorial's start-up dt (caseParameters startupDeltaT; else of its
+    controlDict deltaT)."""
+    if quick_time is not None:
+        return quick_time
+    params = read_case_parameters(template_dir())
+    dt = (float(params["startupDeltaT"]) if "startupDeltaT" in params
+          else float(FoamFile(template_dir() / "system" / "controlDict")["deltaT"]))
+    return QUICK_STEPS * dt
+
+
 def startup_delta_t() -> float | None:
     """The tutorial's start-up dt (caseParameters startupDeltaT) if its later
     dt (controlDict deltaT) is larger, else None (the whole run is at one dt)."""
@@ -791,7 +807,8 @@ class Settings:
     fine_steady: bool = True
     interval: float = 30.0
     #: --quick: the runs "to steady" end at this simulated time instead
-    quick_time: float = 1.0
+    #: (None: QUICK_STEPS steps of the tutorial's start-up dt)
+    quick_time: float | None = None
 
     @property
     def scaling_meshes(self) -> tuple[str, ...]:
@@ -877,7 +894,7 @@ class Benchmark:
         write_json_atomic(self.workdir / RESULT_FILE, _clean(self.result))
 
     def _end_time(self) -> float | None:
-        return self.s.quick_time if self.s.quick else None
+        return quick_end_time(self.s.quick_time) if self.s.quick else None
 
     def tutorial_run(self, mesh: str, ranks: int = 1, round_: int = 0) -> RunRecord:
         """The tutorial's method on ``ranks`` ranks (``round_`` > 0: a repeat,
@@ -1137,7 +1154,7 @@ class Benchmark:
         self.workdir.mkdir(parents=True, exist_ok=True)
         m = self.result["machine"]
         self.r.say(f"granularFoam benchmark: {self.s.mesh} mesh"
-                   f"{' (--quick: runs end at t = %g s, not at the steady state)' % self.s.quick_time if self.s.quick else ''}"
+                   f"{' (--quick: runs end at t = %g s, not at the steady state)' % self._end_time() if self.s.quick else ''}"
                    f", workdir {self.workdir}")
         if m["load_average"] and m["cpus"] and m["load_average"][0] > 0.25 * m["cpus"]:
             self.r.say(f"  note: load average {m['load_average'][0]:.2f} on {m['cpus']} "
@@ -1351,8 +1368,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true",
                    help="a smoke run: every run 'to steady' ends at t = --quick-time, "
                         "6 steps per short run, scaling on coarse and --mesh only")
-    p.add_argument("--quick-time", type=float, default=1.0,
-                   help="simulated end time [s] of the --quick runs (default: %(default)s)")
+    p.add_argument("--quick-time", type=float, default=None,
+                   help="simulated end time [s] of the --quick runs (default: "
+                        f"{QUICK_STEPS} steps of the tutorial's start-up dt)")
     p.add_argument("--skip", type=_parts, action="append", default=[],
                    metavar="PART[,PART]",
                    help=f"parts not to run ({', '.join(PARTS)}); repeatable")
