@@ -658,27 +658,28 @@ def run_tutorial(workdir: Path, mesh: str, ranks: int, reporter: Reporter,
 QUICK_STEPS = 5
 
 
+def _tutorial_steps() -> tuple[float | None, float]:
+    """The tutorial's start-up dt (caseParameters startupDeltaT; None if it
+    has none) and its controlDict deltaT (the step after the start-up)."""
+    params = read_case_parameters(template_dir())
+    dt = float(FoamFile(template_dir() / "system" / "controlDict")["deltaT"])
+    return (float(params["startupDeltaT"]) if "startupDeltaT" in params else None), dt
+
+
 def quick_end_time(quick_time: float | None) -> float:
     """The end time of the --quick runs: ``quick_time``, or QUICK_STEPS steps
-    of the tutorial's start-up dt (caseParameters startupDeltaT; else of its
-    controlDict deltaT)."""
+    of the tutorial's start-up dt (else of its controlDict deltaT)."""
     if quick_time is not None:
         return quick_time
-    params = read_case_parameters(template_dir())
-    dt = (float(params["startupDeltaT"]) if "startupDeltaT" in params
-          else float(FoamFile(template_dir() / "system" / "controlDict")["deltaT"]))
-    return QUICK_STEPS * dt
+    dt0, dt = _tutorial_steps()
+    return QUICK_STEPS * (dt if dt0 is None else dt0)
 
 
 def startup_delta_t() -> float | None:
-    """The tutorial's start-up dt (caseParameters startupDeltaT) if its later
-    dt (controlDict deltaT) is larger, else None (the whole run is at one dt)."""
-    params = read_case_parameters(template_dir())
-    if "startupDeltaT" not in params:
-        return None
-    dt0 = float(params["startupDeltaT"])
-    dt = float(FoamFile(template_dir() / "system" / "controlDict")["deltaT"])
-    return dt0 if dt > dt0 * (1 + 1e-9) else None
+    """The tutorial's start-up dt if its later dt is larger, else None (the
+    whole run is at one dt)."""
+    dt0, dt = _tutorial_steps()
+    return dt0 if dt0 is not None and dt > dt0 * (1 + 1e-9) else None
 
 
 def baseline_dt(record: RunRecord, courant: float = BASELINE_COURANT) -> float | None:
@@ -1014,8 +1015,7 @@ class Benchmark:
         rounds: list[dict[str, Any]] = []
         for k in range(self.s.parallel_rounds):
             one_k = one if k == 0 else self.tutorial_run(self.s.mesh, 1, k)
-            two_k = (self.tutorial_run(self.s.mesh, PARALLEL_RANKS) if k == 0
-                     else self.tutorial_run(self.s.mesh, PARALLEL_RANKS, k))
+            two_k = self.tutorial_run(self.s.mesh, PARALLEL_RANKS, k)
             w1, _ = wall_to(one_k, target)
             w2, kind = wall_to(two_k, target)
             diff = None
