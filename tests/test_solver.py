@@ -358,3 +358,19 @@ def test_cached_grad_U_changes_nothing(tmp_path):
     assert np.abs(plain["U"]).max() > 1e-4                 # the lid drives a flow
     for name in plain:
         assert np.array_equal(plain[name], cached[name]), name
+
+
+def test_allocator_settings_change_nothing(tmp_path, monkeypatch):
+    """The solver raises glibc's mmap and trim thresholds for itself
+    (granularMalloc.H), unless told not to: the fields are the same bit for
+    bit either way, and the log says which allocator settings ran."""
+    kept = _ramped_lid(tmp_path / "kept", cached=True)
+    monkeypatch.setenv("GRANULARFOAM_MALLOC_DEFAULTS", "1")
+    defaults = _ramped_lid(tmp_path / "defaults", cached=True)
+    logs = {name: (tmp_path / name / "cached-True" / "column" / "log.granularPimpleFoam")
+            .read_text()
+            for name in ("kept", "defaults")}
+    assert "Memory allocator: freed memory kept (mmap threshold 32 MB)" in logs["kept"]
+    assert "Memory allocator: glibc's settings from the environment" in logs["defaults"]
+    for name in kept:
+        assert np.array_equal(kept[name], defaults[name]), name

@@ -85,6 +85,7 @@ Usage
 #include "uniformDimensionedFields.H"
 #include "granularParameters.H"
 #include "granularFieldChecks.H"
+#include "granularMalloc.H"
 #include "IOmanip.H"
 #include "wedgePolyPatch.H"
 #include "wedgeFvPatch.H"
@@ -93,6 +94,9 @@ Usage
 
 int main(int argc, char *argv[])
 {
+    // Before anything is allocated: reuse freed memory (granularMalloc.H)
+    const char* mallocNote = granular::keepFreedMemory();
+
     argList::addNote
     (
         "Transient solver for dense granular flow: an incompressible"
@@ -118,6 +122,8 @@ int main(int argc, char *argv[])
     {
         #include "checkOperators.H"
     }
+
+    Info<< "Memory allocator: " << mallocNote << nl << endl;
 
     #include "createControl.H"
     #include "createTimeControls.H"
