@@ -401,3 +401,41 @@ def test_the_quick_runs_end_after_five_start_up_steps():
                          bm.Reporter(io.StringIO()))
     assert quick._end_time() == 3.0
     assert bm.Benchmark(bm.Settings(mesh="coarse"), bm.Reporter(io.StringIO()))._end_time() is None
+
+
+def test_overhead_runs_both_solvers_with_the_solvers_allocator(tmp_path, monkeypatch):
+    """The overhead part gives pimpleFoam the allocator settings that
+    granularPimpleFoam sets for itself (granularMalloc.H), in every round."""
+    header = (REPO / "src" / "granularTransportModels"
+              / "include" / "granularMalloc.H").read_text()
+    for value, name in ((32 * 1024**2, "M_MMAP_THRESHOLD, 32*1024*1024"),
+                        (1024**3, "M_TRIM_THRESHOLD, 1024*1024*1024"),
+                        (64 * 1024**2, "M_TOP_PAD, 64*1024*1024")):
+        assert name in header and str(value) in bm.SAME_ALLOCATOR.values()
+    bench = bm.Benchmark(bm.Settings(mesh="coarse", workdir=tmp_path, overhead_rounds=2),
+                         bm.Reporter(io.StringIO()))
+    state = tmp_path / "state"
+    (state / "system").mkdir(parents=True)
+    (state / "system" / "controlDict").write_text(
+        "FoamFile { format ascii; class dictionary; object controlDict; }\n"
+        "deltaT 5;\n")
+    monkeypatch.setattr(bench, "_state", lambda: (state, "480"))
+    bench.runs["coarse/default-np1"] = bm.RunRecord(
+        "default", "coarse", "default", 1, "steady", 480.0, 480.0, 10.0, dt=5.0,
+        stages=[], case="coarse/default-np1")
+    monkeypatch.setattr(bm, "restart_case", lambda *a, **k: tmp_path / "g")
+    monkeypatch.setattr(bm, "newtonian_case", lambda *a, **k: tmp_path / "n")
+    monkeypatch.setattr(bm, "fixed_outer_correctors", lambda case: 20)
+    monkeypatch.setattr(bm, "mean_viscosity", lambda case, t: 100.0)
+    monkeypatch.setattr(bm, "cell_count", lambda case: 1200)
+    envs = []
+
+    def measured(case, skip, label, reporter, workdir, extra_env=None):
+        envs.append((case.name, extra_env))
+        return bm.StepCost(solver=case.name, seconds_per_step=1.0, steps=30, skip=skip,
+                           iterations={}, error=None, case=case.name)
+
+    monkeypatch.setattr(bm, "measure_steps", measured)
+    out = bench.overhead()
+    assert out["value"] == 1.0 and out["allocator_env"] == bm.SAME_ALLOCATOR
+    assert envs == [("g", bm.SAME_ALLOCATOR), ("n", bm.SAME_ALLOCATOR)] * 2

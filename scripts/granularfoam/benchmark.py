@@ -10,7 +10,9 @@ One run measures, on one mesh (default: standard):
    average of the state's nu.  pimpleFoam has no gravity (its p is the state's
    p_rgh): that changes the pressure, not the cost of a step.  The two take
    turns for ``--overhead-rounds`` rounds (default 3), and the ratio is the
-   median round's: the machine's speed drifts between runs.
+   median round's: the machine's speed drifts between runs.  Both run with
+   the allocator settings granularPimpleFoam gives itself (SAME_ALLOCATOR),
+   so that the ratio is the cost of the physics, not of page faults.
 2. ``speedup_to_steady``: solver wall time from rest to the steady state of
    granularWallStress's criterion with the plain baseline (one stage at a
    fixed dt at Courant number 0.5, ``nOuterCorrectors 1``, everything else the
@@ -54,7 +56,7 @@ import time as _time
 import warnings
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Any, Callable, Sequence, TextIO
+from typing import Any, Callable, Mapping, Sequence, TextIO
 
 import numpy as np
 from foamlib import FoamCase, FoamFile
@@ -76,6 +78,13 @@ PROFILE_TOLERANCE = 0.01
 BASELINE_COURANT = 0.5
 #: The parallel part's rank count (parallel_speedup_2)
 PARALLEL_RANKS = 2
+#: glibc's allocator as granularPimpleFoam sets it for itself
+#: (src/granularTransportModels/include/granularMalloc.H).  The overhead part
+#: runs both solvers with it, so that pimpleFoam's floor is not raised by
+#: page faults that granularPimpleFoam avoids: the ratio is the physics'.
+SAME_ALLOCATOR = {"MALLOC_MMAP_THRESHOLD_": str(32 * 1024**2),
+                  "MALLOC_TRIM_THRESHOLD_": str(1024**3),
+                  "MALLOC_TOP_PAD_": str(64 * 1024**2)}
 
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf)"
 _TIME = re.compile(rf"^Time = ({_NUM})\s*$")
@@ -537,14 +546,17 @@ def _stage_logs(case: Path) -> list[Path]:
 
 def _run_watched(cmd: list[str], case: Path, out_log: Path,
                  solver_logs: Callable[[], list[Path]], label: str,
-                 reporter: Reporter, budget: float | None) -> tuple[int | None, float]:
+                 reporter: Reporter, budget: float | None,
+                 extra_env: Mapping[str, str] | None = None) -> tuple[int | None, float]:
     """Run ``cmd`` in ``case`` (its own process group), output to ``out_log``,
     reporting the simulated time of the newest solver log.  Kill the group at
-    ``budget`` wall seconds.  Returns (exit status or None if killed, wall)."""
+    ``budget`` wall seconds.  ``extra_env`` is added to the environment.
+    Returns (exit status or None if killed, wall)."""
     t0 = _time.monotonic()
+    env = {**_env(case), **(extra_env or {})}
     with open(out_log, "w") as out:
         proc = subprocess.Popen(cmd, cwd=case, stdout=out, stderr=subprocess.STDOUT,
-                                env=_env(case), start_new_session=True)
+                                env=env, start_new_session=True)
         killed = False
         monitors: dict[Path, LogMonitor] = {}
         try:
@@ -691,12 +703,13 @@ def baseline_dt(record: RunRecord, courant: float = BASELINE_COURANT) -> float |
 
 
 def run_solver_case(case: Path, label: str, reporter: Reporter,
-                    budget: float | None = None) -> tuple[int | None, Path]:
+                    budget: float | None = None,
+                    extra_env: Mapping[str, str] | None = None) -> tuple[int | None, Path]:
     """Run a case's controlDict application serially into log.<application>."""
     app = str(FoamFile(case / "system" / "controlDict")["application"])
     log = case / f"log.{app}"
     code, _ = _run_watched([app], case, log, lambda: [log] if log.is_file() else [],
-                           label, reporter, budget)
+                           label, reporter, budget, extra_env)
     return code, log
 
 
@@ -766,9 +779,9 @@ def median_round(rounds: Sequence[tuple[StepCost, StepCost, float]]
 
 
 def measure_steps(case: Path, skip: int, label: str, reporter: Reporter,
-                  workdir: Path) -> StepCost:
+                  workdir: Path, extra_env: Mapping[str, str] | None = None) -> StepCost:
     """Run a short case and measure its CPU seconds per step (ExecutionTime)."""
-    code, log = run_solver_case(case, label, reporter)
+    code, log = run_solver_case(case, label, reporter, extra_env=extra_env)
     s = read_log(log)
     error = s.error or (None if code == 0 else f"exit status {code}")
     try:
@@ -1089,10 +1102,10 @@ class Benchmark:
         for k in range(self.s.overhead_rounds):
             tag = f", round {k + 1}/{self.s.overhead_rounds}"
             g = measure_steps(g_case, self.s.skip_steps, f"{SOLVER}, {self.s.mesh}{tag}",
-                              self.r, self.workdir)
+                              self.r, self.workdir, SAME_ALLOCATOR)
             n = measure_steps(n_case, self.s.skip_steps,
                               f"{NEWTONIAN_SOLVER} (nu {nu:.3g}), {self.s.mesh}{tag}",
-                              self.r, self.workdir)
+                              self.r, self.workdir, SAME_ALLOCATOR)
             rounds.append((g, n, ratio(g.seconds_per_step, n.seconds_per_step)))
         g, n, value = median_round(rounds)
         cells = cell_count(g_case)
@@ -1100,6 +1113,7 @@ class Benchmark:
                "state_time": float(t), "state_case": rec.case, "dt": dt,
                "steps": self.s.steps, "skip": self.s.skip_steps,
                "outer_correctors": n_outer, "nu_mean": nu, "cells": cells,
+               "allocator_env": SAME_ALLOCATOR,
                "rounds": [{"granular": a.seconds_per_step, "newtonian": b.seconds_per_step,
                            "ratio": r} for a, b, r in rounds],
                "granular": g.to_json(), "newtonian": n.to_json()}
