@@ -45,6 +45,13 @@ Usage
         operators the solver relies on are exact to round-off on fields they
         are exact for, print a table and exit (non-zero on failure).
 
+    Environment:
+      - \par GRANULARFOAM_MALLOC_DEFAULTS
+        Set: glibc's allocator as it comes.  Unset (and none of glibc's own
+        GLIBC_TUNABLES, MALLOC_*_ set): freed memory is kept for reuse
+        instead of being unmapped and faulted in again (granularMalloc.H;
+        the log says which).  The results are the same either way.
+
     Case files:
     \table
         File                        | Contents

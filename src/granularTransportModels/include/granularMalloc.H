@@ -20,7 +20,7 @@ Description
 
     Usage (first thing in main):
     \verbatim
-        const word mallocNote(granular::keepFreedMemory());
+        const char* mallocNote = granular::keepFreedMemory();
         ...
         Info<< "Memory allocator: " << mallocNote << nl;
     \endverbatim
