@@ -426,6 +426,8 @@ def test_overhead_runs_both_solvers_with_the_solvers_allocator(tmp_path, monkeyp
     monkeypatch.setattr(bm, "restart_case", lambda *a, **k: tmp_path / "g")
     monkeypatch.setattr(bm, "newtonian_case", lambda *a, **k: tmp_path / "n")
     monkeypatch.setattr(bm, "fixed_outer_correctors", lambda case: 20)
+    stock = []
+    monkeypatch.setattr(bm, "stock_pressure_solves", lambda case: stock.append(case) or True)
     monkeypatch.setattr(bm, "mean_viscosity", lambda case, t: 100.0)
     monkeypatch.setattr(bm, "cell_count", lambda case: 1200)
     envs = []
@@ -438,4 +440,19 @@ def test_overhead_runs_both_solvers_with_the_solvers_allocator(tmp_path, monkeyp
     monkeypatch.setattr(bm, "measure_steps", measured)
     out = bench.overhead()
     assert out["value"] == 1.0 and out["allocator_env"] == bm.SAME_ALLOCATOR
+    assert stock == [tmp_path / "g"] and out["tutorial_finalSolverOnLastOuter"] is True
     assert envs == [("g", bm.SAME_ALLOCATOR), ("n", bm.SAME_ALLOCATOR)] * 2
+
+
+def test_stock_pressure_solves_removes_the_tutorials_switch(tmp_path):
+    """The overhead part's granular case solves p_rgh as pimpleFoam solves p:
+    the tutorial's PIMPLE finalSolverOnLastOuter is removed, nothing else."""
+    case = tmp_path / "case"
+    shutil.copytree(template_dir() / "system", case / "system")
+    before = FoamFile(case / "system" / "fvSolution")["PIMPLE"].as_dict()
+    assert before["finalSolverOnLastOuter"] is True
+    assert bm.stock_pressure_solves(case) is True
+    after = FoamFile(case / "system" / "fvSolution")["PIMPLE"].as_dict()
+    assert "finalSolverOnLastOuter" not in after
+    assert after == {k: v for k, v in before.items() if k != "finalSolverOnLastOuter"}
+    assert bm.stock_pressure_solves(case) is False

@@ -374,3 +374,41 @@ def test_allocator_settings_change_nothing(tmp_path, monkeypatch):
     assert "Memory allocator: glibc's settings from the environment" in logs["defaults"]
     for name in kept:
         assert np.array_equal(kept[name], defaults[name]), name
+
+
+@pytest.mark.parametrize("last_outer_only", [False, True])
+def test_final_pressure_solver_settings(tmp_path, last_outer_only):
+    """p_rghFinal's settings (here relTol 0, to 1e-14) in every outer
+    corrector's last pressure solve, as v1912's pimpleFoam does, or with
+    PIMPLE { finalSolverOnLastOuter yes; } in the last outer corrector only;
+    the other solves stop at p_rgh's relTol 0.1.  The box column with its lid
+    ramped, 5 steps of 3 outer correctors, 2 pressure correctors and one
+    non-orthogonal corrector each: 12 p_rgh solves per step."""
+    case = _column(tmp_path, "box")
+    text = (case / "0" / "U").read_text()
+    (case / "0" / "U").write_text(re.sub(
+        r"top\s*\{[^}]*\}",
+        "top { type uniformFixedValue; uniformValue table ((0 (0 0 0)) (5 (0.01 0 0)));"
+        " value uniform (0 0 0); }", text, count=1))
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["deltaT"] = 1
+        cd["endTime"] = 5
+        cd["writeInterval"] = 5
+    with FoamFile(case / "system" / "fvSolution") as fv:
+        fv["solvers"]["p_rgh"]["relTol"] = 0.1
+        fv["solvers"]["p_rghFinal"] = {"solver": "PCG", "preconditioner": "DIC",
+                                       "tolerance": 1e-14, "relTol": 0}
+        fv["PIMPLE"]["nOuterCorrectors"] = 3
+        if last_outer_only:
+            fv["PIMPLE"]["finalSolverOnLastOuter"] = True
+    foam("granularPimpleFoam", case)
+    log = (case / "log.granularPimpleFoam").read_text()
+    assert ("final solver settings in the last outer corrector only" in log) == last_outer_only
+    steps = log.split("\nTime = ")[1:]
+    assert len(steps) == 5
+    for step in steps:
+        final = [float(r) for r in re.findall(
+            r"Solving for p_rgh, Initial residual = \S+, Final residual = ([^,]+),", step)]
+        assert len(final) == 12
+        tight = [i for i, r in enumerate(final) if r < 1e-13]
+        assert tight == ([11] if last_outer_only else [3, 7, 11]), final

@@ -12,7 +12,9 @@ One run measures, on one mesh (default: standard):
    turns for ``--overhead-rounds`` rounds (default 3), and the ratio is the
    median round's: the machine's speed drifts between runs.  Both run with
    the allocator settings granularPimpleFoam gives itself (SAME_ALLOCATOR),
-   so that the ratio is the cost of the physics, not of page faults.
+   so that the ratio is the cost of the physics, not of page faults, and
+   both solve p to its Final settings in every outer corrector, as v1912's
+   pimpleFoam does (the tutorial's ``finalSolverOnLastOuter`` is removed).
 2. ``speedup_to_steady``: solver wall time from rest to the steady state of
    granularWallStress's criterion with the plain baseline (one stage at a
    fixed dt at Courant number 0.5, ``nOuterCorrectors 1``, everything else the
@@ -359,6 +361,18 @@ def fixed_outer_correctors(case: str | Path, n_outer: int | None = None) -> int:
         if n_outer is not None:
             pimple["nOuterCorrectors"] = n_outer
         return int(pimple.get("nOuterCorrectors", 1))
+
+
+def stock_pressure_solves(case: str | Path) -> bool:
+    """Make granularPimpleFoam select p_rgh's Final solver settings as v1912's
+    pimpleFoam does, in the last pressure corrector of every outer corrector:
+    remove PIMPLE's ``finalSolverOnLastOuter``.  Returns whether it was on."""
+    with FoamFile(Path(case) / "system" / "fvSolution") as f:
+        pimple = f["PIMPLE"]
+        was_on = bool(pimple.get("finalSolverOnLastOuter", False))
+        if "finalSolverOnLastOuter" in pimple:
+            del pimple["finalSolverOnLastOuter"]
+        return was_on
 
 
 def pimple_settings(case: str | Path) -> dict[str, Any]:
@@ -1092,6 +1106,9 @@ class Benchmark:
         base = self.workdir / self.s.mesh
         g_case = restart_case(source, t, base / "overhead-granular", dt, self.s.steps)
         n_outer = fixed_outer_correctors(g_case)
+        # the same pressure solves as pimpleFoam's (p_rghFinal's settings in
+        # every outer corrector), so that the ratio is the physics'
+        final_on_last_outer = stock_pressure_solves(g_case)
         nu = mean_viscosity(g_case, t)
         n_case = newtonian_case(g_case, t, base / "overhead-pimpleFoam", nu)
         self.r.say(f"  state t = {t} s of {rec.case}, dt = {dt:g} s, {self.s.steps} "
@@ -1114,6 +1131,7 @@ class Benchmark:
                "steps": self.s.steps, "skip": self.s.skip_steps,
                "outer_correctors": n_outer, "nu_mean": nu, "cells": cells,
                "allocator_env": SAME_ALLOCATOR,
+               "tutorial_finalSolverOnLastOuter": final_on_last_outer,
                "rounds": [{"granular": a.seconds_per_step, "newtonian": b.seconds_per_step,
                            "ratio": r} for a, b, r in rounds],
                "granular": g.to_json(), "newtonian": n.to_json()}

@@ -133,6 +133,19 @@ if (relaxationIndependentFlux)
     Info<< "Face flux independent of the U relaxation factor" << nl;
 }
 
+// PIMPLE { finalSolverOnLastOuter yes; }: p_rgh's "Final" solver settings
+// (p_rghFinal) only in the last outer corrector, as U and theta have theirs.
+// Off by default: v1912's pimpleFoam selects them in the last inner
+// corrector of every outer corrector (pimpleControl::finalInnerIter), so
+// that each outer corrector solves p_rgh to p_rghFinal's tolerance.
+const bool finalSolverOnLastOuter =
+    pimple.dict().lookupOrDefault<bool>("finalSolverOnLastOuter", false);
+if (finalSolverOnLastOuter)
+{
+    Info<< "p_rgh's final solver settings in the last outer corrector only"
+        << nl;
+}
+
 // Diffusivity of theta, dp^2 k' [m2/s]
 const dimensionedScalar thetaDiffusivity("thetaDiffusivity", sqr(dp)*kPrime);
 

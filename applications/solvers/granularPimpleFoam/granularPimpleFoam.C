@@ -33,6 +33,10 @@ Description
     regime needs.  With PIMPLE { relaxationIndependentFlux yes; } the face
     flux of the pressure equation gets Majumdar's correction, so that the
     converged (steady) solution does not depend on the U relaxation factor.
+    With PIMPLE { finalSolverOnLastOuter yes; } p_rgh is solved with
+    p_rghFinal's settings in the last outer corrector only (v1912's
+    pimpleFoam, and this solver by default, use them in every outer
+    corrector's last pressure corrector).
     theta is solved in each outer corrector after the pressure
     correctors and before the viscosity is updated.
 

@@ -73,7 +73,17 @@ while (pimple.correctNonOrthogonal())
 
     pEqn.setReference(pRefCell, getRefCellValue(p_rgh, pRefCell));
 
-    pEqn.solve(mesh.solver(p_rgh.select(pimple.finalInnerIter())));
+    pEqn.solve
+    (
+        mesh.solver
+        (
+            p_rgh.select
+            (
+                pimple.finalInnerIter()
+             && (pimple.finalIter() || !finalSolverOnLastOuter)
+            )
+        )
+    );
 
     if (pimple.finalNonOrthogonalIter())
     {
