@@ -14,7 +14,7 @@ One run measures, on one mesh (default: standard):
    the allocator settings granularPimpleFoam gives itself (SAME_ALLOCATOR),
    so that the ratio is the cost of the physics, not of page faults, and
    both solve p to its Final settings in every outer corrector, as v1912's
-   pimpleFoam does (the tutorial's ``finalSolverOnLastOuter`` is removed).
+   pimpleFoam does (PIMPLE ``finalSolverOnLastOuter``, if set, is removed).
 2. ``speedup_to_steady``: solver wall time from rest to the steady state of
    granularWallStress's criterion with the plain baseline (one stage at a
    fixed dt at Courant number 0.5, ``nOuterCorrectors 1``, everything else the

@@ -137,7 +137,9 @@ if (relaxationIndependentFlux)
 // (p_rghFinal) only in the last outer corrector, as U and theta have theirs.
 // Off by default: v1912's pimpleFoam selects them in the last inner
 // corrector of every outer corrector (pimpleControl::finalInnerIter), so
-// that each outer corrector solves p_rgh to p_rghFinal's tolerance.
+// that each outer corrector solves p_rgh to p_rghFinal's tolerance.  On,
+// the p_rgh iterations halve, but two of the study's hardest silo cases
+// went astray (docs/numerics.md, Finding 24).
 const bool finalSolverOnLastOuter =
     pimple.dict().lookupOrDefault<bool>("finalSolverOnLastOuter", false);
 if (finalSolverOnLastOuter)

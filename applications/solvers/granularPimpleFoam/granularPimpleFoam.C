@@ -36,7 +36,9 @@ Description
     With PIMPLE { finalSolverOnLastOuter yes; } p_rgh is solved with
     p_rghFinal's settings in the last outer corrector only (v1912's
     pimpleFoam, and this solver by default, use them in every outer
-    corrector's last pressure corrector).
+    corrector's last pressure corrector).  Half the p_rgh iterations, but
+    on two of the hardest silo cases the outer iteration went astray
+    (docs/numerics.md, Finding 24): off in the tutorial.
     theta is solved in each outer corrector after the pressure
     correctors and before the viscosity is updated.
 
