@@ -317,12 +317,10 @@ def test_relaxation_independent_flux_in_parallel(tmp_path):
     assert np.abs(p2 - p1).max() / np.abs(p1).max() < 1e-9
 
 
-def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
-    """The box column as a cavity whose lid is ramped from rest (0 to 1 cm/s
-    over 5 s; theta solved), 5 steps of 3 outer correctors each, so that no
-    step is converged and a stale gradient would show; with or without
-    ``cache { grad(U); grad(p_rgh); }``.  Returns U, p_rgh and theta at t = 5 s."""
-    case = _column(tmp_path / f"cached-{cached}", "box")
+def _lid_ramped_column(dest: Path) -> Path:
+    """The box column whose top (lid) moves, ramped from rest to 1 cm/s over
+    5 s; 5 steps of 1 s, written at the end."""
+    case = _column(dest, "box")
     text = (case / "0" / "U").read_text()        # foamlib cannot write a table BC
     (case / "0" / "U").write_text(re.sub(
         r"top\s*\{[^}]*\}",
@@ -332,6 +330,16 @@ def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
         cd["deltaT"] = 1
         cd["endTime"] = 5
         cd["writeInterval"] = 5
+    return case
+
+
+def _ramped_lid(tmp_path: Path, cached: bool) -> dict[str, np.ndarray]:
+    """The box column as a cavity whose lid is ramped from rest (0 to 1 cm/s
+    over 5 s; theta solved), 5 steps of 3 outer correctors each, so that no
+    step is converged and a stale gradient would show; with or without
+    ``cache { grad(U); grad(p_rgh); }``.  Returns U, p_rgh and theta at t = 5 s."""
+    case = _lid_ramped_column(tmp_path / f"cached-{cached}")
+    with FoamFile(case / "system" / "controlDict") as cd:
         # writes the gradients that are in the registry, i.e. were cached
         cd["functions"] = {"grads": {"type": "writeObjects", "libs": ["utilityFunctionObjects"],
                                      "objects": ["grad(U)", "grad(p_rgh)"],
@@ -384,16 +392,7 @@ def test_final_pressure_solver_settings(tmp_path, last_outer_only):
     the other solves stop at p_rgh's relTol 0.1.  The box column with its lid
     ramped, 5 steps of 3 outer correctors, 2 pressure correctors and one
     non-orthogonal corrector each: 12 p_rgh solves per step."""
-    case = _column(tmp_path, "box")
-    text = (case / "0" / "U").read_text()
-    (case / "0" / "U").write_text(re.sub(
-        r"top\s*\{[^}]*\}",
-        "top { type uniformFixedValue; uniformValue table ((0 (0 0 0)) (5 (0.01 0 0)));"
-        " value uniform (0 0 0); }", text, count=1))
-    with FoamFile(case / "system" / "controlDict") as cd:
-        cd["deltaT"] = 1
-        cd["endTime"] = 5
-        cd["writeInterval"] = 5
+    case = _lid_ramped_column(tmp_path)
     with FoamFile(case / "system" / "fvSolution") as fv:
         fv["solvers"]["p_rgh"]["relTol"] = 0.1
         fv["solvers"]["p_rghFinal"] = {"solver": "PCG", "preconditioner": "DIC",
