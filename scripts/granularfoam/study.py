@@ -309,6 +309,7 @@ def make_plan(studies: Mapping[str, Study], mesh: str = "coarse",
     items: list[PlanItem] = []
     params: dict[str, dict[str, Any]] = {}
     snapshots: dict[str, set[float]] = {}
+    transient_ctrl: dict[str, dict[str, Any]] = {}      # per transient case
     for s in studies.values():
         if not s.values:
             raise StudyInputError(f"study {s.name}: empty value list")
@@ -318,15 +319,17 @@ def make_plan(studies: Mapping[str, Study], mesh: str = "coarse",
             params[name] = p
             items.append(PlanItem(s.name, v, name, v if s.name == "transient" else None))
             if s.name == "transient":
-                full = {**template, **base, **s.overrides(v)}
-                check_snapshot_time(v, full, transient_control(full, control))
+                full = {**template, **p}
+                if name not in transient_ctrl:
+                    transient_ctrl[name] = transient_control(full, control)
+                check_snapshot_time(v, full, transient_ctrl[name])
                 snapshots.setdefault(name, set()).add(v)
     interval = float(control.get("writeInterval", _template_control("writeInterval")))
     variants = []
     for name, p in params.items():
         ctrl = dict(control)
         if name in snapshots:
-            ctrl = transient_control({**template, **p}, control)
+            ctrl = dict(transient_ctrl[name])
             w = _gcd_interval(snapshots[name], interval)
             if not math.isclose(w, interval):
                 ctrl["writeInterval"] = w
