@@ -10,6 +10,7 @@ stress has the paper's shape; serial equals parallel.
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -55,6 +56,25 @@ def test_force_balance(serial):
     assert abs(fb["residual"]) < 0.01, fb
     # granularWallStress's wall force equals OpenFOAM's forces
     assert abs(fb["walls_difference"]) < 1e-3, fb
+
+
+def _steady_check_balance(case: Path) -> float:
+    """The force balance of granularWallStress's last steady check (log)."""
+    text = (case / "log.granularPimpleFoam").read_text()
+    found = re.findall(r"; force balance (\S+) of the weight", text)
+    assert found, "no force balance in the steady checks (steadyForceBalance)"
+    return float(found[-1])
+
+
+def test_steady_check_force_balance(serial, parallel):
+    """The balance the steady criterion requires (steadyForceBalance) is the
+    one granularfoam-check computes from OpenFOAM's forces function object
+    (they differ by the momentum flux, which only the former includes),
+    and it is the same on 2 ranks (processor patches left out)."""
+    b = _steady_check_balance(serial)
+    assert abs(b) < 0.01
+    assert abs(b - checks.force_balance(serial)["residual"]) < 1e-4, b
+    assert abs(_steady_check_balance(parallel) - b) < 1e-6
 
 
 def test_mass_balance(serial):

@@ -442,12 +442,26 @@ def test_granular_pimple_foam_column_at_rest(case_dir):
 
 
 def _column_approaching_steady(case_dir: Path, name: str, extrapolate: bool,
-                               ratio: float, tolerance: float) -> tuple[list[float], float]:
+                               ratio: float, tolerance: float,
+                               **entries) -> tuple[list[float], float]:
     """The column at rest with its top pressure approaching P geometrically,
     P (1 - ratio^t), so that the wall stress changes by a factor ``ratio``
     less each second; granularWallStress checks the steady state every 1 s.
     Returns the logged change of every check, in order, and the time the
-    run ended."""
+    run ended (asserted to have ended by the criterion)."""
+    out = _column_approaching_steady_log(case_dir, name, extrapolate, ratio,
+                                         tolerance, **entries)
+    checks = [float(m) for m in re.findall(r"steady check: sigma_n changed by (\S+)", out)]
+    end = re.search(r"steady state reached at t = (\S+);", out)
+    assert end, out[-2000:]
+    return checks, float(end.group(1))
+
+
+def _column_approaching_steady_log(case_dir: Path, name: str, extrapolate: bool,
+                                   ratio: float, tolerance: float, **entries) -> str:
+    """The log of _column_approaching_steady's run, with further entries of
+    the function object (``entries``); the run ends at t = 120 s at the
+    latest."""
     case = copy_case("ws_gpf_column", case_dir / name)
     foam("blockMesh", case)
     P = 10.0
@@ -466,11 +480,9 @@ def _column_approaching_steady(case_dir: Path, name: str, extrapolate: bool,
         ws["steadyTolerance"] = tolerance
         ws["steadyInterval"] = 1
         ws["steadyExtrapolate"] = extrapolate
-    out = foam("granularPimpleFoam", case).stdout
-    checks = [float(m) for m in re.findall(r"steady check: sigma_n changed by (\S+)", out)]
-    end = re.search(r"steady state reached at t = (\S+);", out)
-    assert end, out[-2000:]
-    return checks, float(end.group(1))
+        for key, value in entries.items():
+            ws[key] = value
+    return foam("granularPimpleFoam", case).stdout
 
 
 def test_steady_criterion_extrapolates_the_change_still_to_come(case_dir):
@@ -493,3 +505,66 @@ def test_steady_criterion_extrapolates_the_change_still_to_come(case_dir):
     assert t_plain == first_plain + 2
     assert t_extra == first_extra + 2
     assert 5 <= first_extra - first_plain <= 8
+
+
+def _logged_balances(out: str) -> np.ndarray:
+    return np.array([float(m) for m in
+                     re.findall(r"; force balance (\S+) of the weight", out)])
+
+
+def test_steady_criterion_requires_the_force_balance(case_dir):
+    """steadyForceBalance: the column's forces carry its weight exactly, so
+    the run ends where it ends without the check, and every check logs a
+    balance of 0.  Read from p_rgh instead of p (the modified pressure,
+    uniform at rest: its forces on top and bottom cancel), the wall stress
+    settles just the same, but nothing carries the weight, b = -1, and the
+    run must not end at a 'steady state'."""
+    ratio, tol = 0.8, 1e-3
+    _, t_plain = _column_approaching_steady(case_dir, "plain", False, ratio, tol)
+    _, t_checked = _column_approaching_steady(case_dir, "balanced", False, ratio, tol,
+                                              steadyForceBalance=1e-3)
+    assert t_checked == t_plain
+    out = _column_approaching_steady_log(case_dir, "balanced-log", False, ratio, tol,
+                                         steadyForceBalance=1e-3)
+    b = _logged_balances(out)
+    assert len(b) == t_plain - 1                          # checks at t = 2 .. t_plain
+    assert np.all(np.abs(b) < 1e-10), b
+
+    out = _column_approaching_steady_log(case_dir, "p_rgh", False, ratio, tol,
+                                         steadyForceBalance=1e-3, p="p_rgh")
+    assert "steady state reached" not in out
+    b = _logged_balances(out)
+    assert len(b) == 119                                  # every check to t = 120 s
+    np.testing.assert_allclose(b, -1, atol=1e-10)
+    # the wall stress did settle: without the balance, this run would have ended
+    changes = [float(m) for m in re.findall(r"sigma_n changed by (\S+)", out)]
+    assert min(changes) < tol
+    assert out.count("above steadyForceBalance 0.001: not steady") == \
+        sum(c < tol for c in changes)
+
+
+@pytest.mark.parametrize("value, message", [
+    (-0.01, "steadyForceBalance -0.01: must be >= 0"),
+])
+def test_bad_steady_force_balance_names_the_keyword(case_dir, value, message):
+    case = copy_case("ws_gpf_column", case_dir)
+    foam("blockMesh", case)
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["functions"]["wallStress"]["steadyTolerance"] = 1e-3
+        cd["functions"]["wallStress"]["steadyForceBalance"] = value
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout and message in proc.stdout
+    assert "system/controlDict.functions.wallStress" in proc.stdout
+
+
+def test_steady_force_balance_without_gravity_is_an_error(case_dir):
+    """simpleFoam -postProcess registers no g; ws_column has no constant/g."""
+    case = mesh_case("ws_column", case_dir)
+    cd = FoamFile(case / "system" / "controlDict")
+    cd["functions"]["wallStress"]["steadyTolerance"] = 1e-3
+    cd["functions"]["wallStress"]["steadyForceBalance"] = 0.01
+    proc = foam(["simpleFoam", "-postProcess", "-latestTime"], case, check=False)
+    assert proc.returncode != 0
+    assert "steadyForceBalance 0.01 needs gravity" in proc.stdout
+    assert "constant/g" in proc.stdout

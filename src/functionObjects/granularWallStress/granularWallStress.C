@@ -22,6 +22,9 @@ License
 #include "turbulentTransportModel.H"
 #include "wallPolyPatch.H"
 #include "IOdictionary.H"
+#include "uniformDimensionedFields.H"
+#include "emptyFvPatch.H"
+#include "wedgeFvPatch.H"
 #include "OFstream.H"
 #include "ListListOps.H"
 #include "addToRunTimeSelectionTable.H"
@@ -320,7 +323,9 @@ Foam::functionObjects::granularWallStress::granularWallStress
     steadyRef_(),
     steadyExtrapolate_(false),
     steadyLastChange_(-1),
-    steadyReached_(false)
+    steadyReached_(false),
+    steadyForceBalance_(0),
+    g_(Zero)
 {
     read(dict);
 
@@ -431,6 +436,19 @@ bool Foam::functionObjects::granularWallStress::read(const dictionary& dict)
             << exit(FatalIOError);
     }
     steadyExtrapolate_ = dict.lookupOrDefault<bool>("steadyExtrapolate", false);
+    steadyForceBalance_ =
+        dict.lookupOrDefault<scalar>("steadyForceBalance", 0);
+    if (steadyForceBalance_ < 0)
+    {
+        FatalIOErrorInFunction(dict)
+            << "steadyForceBalance " << steadyForceBalance_
+            << ": must be >= 0 (a fraction of the weight; 0: off)"
+            << exit(FatalIOError);
+    }
+    if (steadyForceBalance_ > 0)
+    {
+        g_ = readGravity(dict);
+    }
     steadyRefTime_ = -1;
     steadyLastChange_ = -1;
     steadyReached_ = false;
@@ -642,6 +660,17 @@ void Foam::functionObjects::granularWallStress::checkSteady
                 (steady && remaining < steadyTolerance_)
              || change < 0.01*steadyTolerance_;
         }
+        if (steadyForceBalance_ > 0)
+        {
+            const scalar balance = forceBalance();
+            Info<< "; force balance " << balance << " of the weight";
+            if (steady && !(mag(balance) < steadyForceBalance_))
+            {
+                Info<< " (above steadyForceBalance " << steadyForceBalance_
+                    << ": not steady)";
+                steady = false;
+            }
+        }
         Info<< endl;
         steadyLastChange_ = change;
 
@@ -665,6 +694,95 @@ void Foam::functionObjects::granularWallStress::checkSteady
         steadyRef_[i] = sigmaN.boundaryField()[patchIDs_[i]];
     }
     steadyRefTime_ = t;
+}
+
+
+Foam::vector Foam::functionObjects::granularWallStress::readGravity
+(
+    const dictionary& dict
+) const
+{
+    typedef uniformDimensionedVectorField gType;
+
+    if (const gType* gPtr = mesh_.findObject<gType>("g"))
+    {
+        return gPtr->value();
+    }
+
+    IOobject io
+    (
+        "g",
+        mesh_.time().constant(),
+        mesh_,
+        IOobject::MUST_READ,
+        IOobject::NO_WRITE,
+        false
+    );
+    if (!io.typeHeaderOk<gType>(true))
+    {
+        FatalIOErrorInFunction(dict)
+            << "steadyForceBalance " << steadyForceBalance_
+            << " needs gravity, but the solver has registered no g and there"
+            << " is no file " << io.objectPath() << exit(FatalIOError);
+    }
+    const vector g = gType(io).value();
+    if (mag(g) < VSMALL)
+    {
+        FatalIOErrorInFunction(dict)
+            << "steadyForceBalance " << steadyForceBalance_
+            << " needs gravity, but g is " << g << " in "
+            << io.objectPath() << exit(FatalIOError);
+    }
+    return g;
+}
+
+
+Foam::scalar Foam::functionObjects::granularWallStress::forceBalance() const
+{
+    typedef incompressible::turbulenceModel turbType;
+
+    const turbType& turb =
+        lookupObject<turbType>(turbulenceModel::propertiesName);
+    const volVectorField& U = lookupObject<volVectorField>(UName_);
+    const volScalarField& p = lookupObject<volScalarField>(pName_);
+    const surfaceScalarField* phiPtr = findObject<surfaceScalarField>("phi");
+
+    const scalar rhoValue = rho();
+    const scalar pScale = (p.dimensions() == dimPressure) ? 1 : rhoValue;
+
+    // The viscous stress as OpenFOAM's forces function object takes it
+    const tmp<volSymmTensorField> tdevReff(turb.devReff());
+    const volSymmTensorField::Boundary& devReffbf = tdevReff().boundaryField();
+
+    // Force of the material on the boundary plus the momentum it carries out
+    vector F(Zero);
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& pp = mesh_.boundary()[patchi];
+        if (pp.coupled() || isA<emptyFvPatch>(pp) || isA<wedgeFvPatch>(pp))
+        {
+            continue;
+        }
+        const vectorField& Sf = pp.Sf();
+
+        F += sum
+        (
+            pScale*p.boundaryField()[patchi]*Sf
+          + rhoValue*(Sf & devReffbf[patchi])
+        );
+        if (phiPtr)
+        {
+            F += rhoValue*sum
+            (
+                phiPtr->boundaryField()[patchi]*U.boundaryField()[patchi]
+            );
+        }
+    }
+    reduce(F, sumOp<vector>());
+
+    const vector W = rhoValue*gSum(mesh_.V().field())*g_;
+
+    return ((F - W) & W)/max(magSqr(W), VSMALL);
 }
 
 

@@ -123,6 +123,7 @@ Usage
         steadyInterval | the interval of the steady check [s]  | no       | 10
         steadyAfter | no steady check before this time [s]     | no       | 0
         steadyExtrapolate | also require the change still to come, extrapolated from the decay of the changes, below steadyTolerance | no | no
+        steadyForceBalance | also require the vertical force balance within this fraction of the weight (0: off) | no | 0
     \endtable
 
     Steady state: with steadyTolerance > 0, every steadyInterval seconds of
@@ -136,6 +137,22 @@ Usage
     a hundredth of steadyTolerance.  On a fine mesh, whose approach to the
     steady state is slow, the plain criterion stops while the profile still
     has several times the tolerance to go.
+
+    With steadyForceBalance > 0, the run ends only if, at that check, the
+    forces also balance the weight:
+        \f[
+            b = \frac{(F + M - W) \cdot W}{|W|^2},
+            \qquad |b| < \mathrm{steadyForceBalance}
+        \f]
+    with F the force of the material on every boundary patch (all of them,
+    not only the selected walls; not coupled, empty or wedge patches),
+    pressure and viscous as OpenFOAM's forces function object takes them,
+    F = sum(rho (p S_f + S_f . devReff)), M the
+    momentum carried out through the boundary, sum(rho phi U), and W the
+    weight, rho g V, with g from constant/g.  A slowly creeping state whose
+    wall stress hardly changes but whose forces do not carry the weight is
+    then not taken for a steady state (docs/numerics.md, Findings 24, 26).
+    b is logged with every check.
 
     An unknown patch (or wildcard/group selecting nothing) or a non-wall
     patch in \c patches stops with an error naming it. Use the group
@@ -238,6 +255,12 @@ class granularWallStress
             //- The criterion has been met (and the run ended)
             bool steadyReached_;
 
+            //- Tolerance on the vertical force balance (0: not checked)
+            scalar steadyForceBalance_;
+
+            //- Gravity [m/s2], from constant/g (if steadyForceBalance_ > 0)
+            vector g_;
+
 
     // Private Member Functions
 
@@ -255,6 +278,12 @@ class granularWallStress
 
         //- Check the steady-state criterion; end the run when it is met
         void checkSteady(const volScalarField& sigmaN);
+
+        //- The relative vertical force balance b (steadyForceBalance)
+        scalar forceBalance() const;
+
+        //- Gravity: the registered g, else constant/g; error if neither
+        vector readGravity(const dictionary& dict) const;
 
         //- No copy construct
         granularWallStress(const granularWallStress&) = delete;
