@@ -6,6 +6,7 @@
 #include "granularParameters.H"
 #include "granularFieldChecks.H"
 #include "addToRunTimeSelectionTable.H"
+#include "transformFvPatchFields.H"
 #include "surfaceFields.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
@@ -124,7 +125,18 @@ void Foam::viscosityModels::granularTemperature::calcNu()
     volScalarField::Boundary& nuBf = nu_.boundaryFieldRef();
     forAll(nuBf, patchi)
     {
-        update(th.boundaryField()[patchi], nuBf[patchi]);
+        fvPatchScalarField& nup = nuBf[patchi];
+        if (!nup.coupled() && isA<transformFvPatchScalarField>(nup))
+        {
+            // wedge, symmetry: a scalar's value is the cell's, as theta's
+            // is; copied, the same numbers without an exp per face (a
+            // wedge patch has as many faces as the mesh has cells)
+            nup.evaluate();
+        }
+        else
+        {
+            update(th.boundaryField()[patchi], nup);
+        }
     }
 }
 
