@@ -211,7 +211,8 @@ def test_command_line_options():
     assert s.skip == {"parallel", "scaling", "overhead"} and s.baseline_budget is None
     assert (s.steps, s.skip_steps, s.scaling_meshes) == (6, 2, ("coarse",))
     assert s.overhead_rounds == 1
-    assert bm.settings_from_args(p.parse_args([])).overhead_rounds == 3
+    assert bm.settings_from_args(p.parse_args([])).overhead_rounds == 5
+    assert bm.settings_from_args(p.parse_args([])).parallel_rounds == 3
     assert bm.settings_from_args(p.parse_args(["--overhead-rounds", "5"])).overhead_rounds == 5
     with pytest.raises(ValueError, match="--overhead-rounds"):
         bm.settings_from_args(p.parse_args(["--overhead-rounds", "0"]))

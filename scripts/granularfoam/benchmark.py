@@ -9,7 +9,7 @@ One run measures, on one mesh (default: standard):
    boundary conditions; pimpleFoam's fluid is Newtonian with nu = the volume
    average of the state's nu.  pimpleFoam has no gravity (its p is the state's
    p_rgh): that changes the pressure, not the cost of a step.  The two take
-   turns for ``--overhead-rounds`` rounds (default 3), and the ratio is the
+   turns for ``--overhead-rounds`` rounds (default 5), and the ratio is the
    median round's: the machine's speed drifts between runs.  Both run with
    the allocator settings granularPimpleFoam gives itself (SAME_ALLOCATOR),
    so that the ratio is the cost of the physics, not of page faults, and
@@ -30,8 +30,8 @@ One run measures, on one mesh (default: standard):
    reported: a large dt reaches the steady state later in simulated time).
 3. ``parallel_speedup_2``: the tutorial's method to steady on 1 rank over 2
    ranks (Allrun -np 2: scotch decomposition).  The two take turns for
-   ``--parallel-rounds`` rounds (default 2), and the speedup is the median
-   round's (the lower one of two).
+   ``--parallel-rounds`` rounds (default 3), and the speedup is the median
+   round's.
 4. Cost scaling over coarse, standard and fine: seconds per step (a short
    run from rest), per cell, and the time to steady.
 
@@ -80,6 +80,11 @@ PROFILE_TOLERANCE = 0.01
 BASELINE_COURANT = 0.5
 #: The parallel part's rank count (parallel_speedup_2)
 PARALLEL_RANKS = 2
+#: Rounds of the overhead part and of the parallel part: odd, so that the
+#: median is a measured round, and enough that one slow run (the machine's
+#: speed drifts) does not decide it
+OVERHEAD_ROUNDS = 5
+PARALLEL_ROUNDS = 3
 #: glibc's allocator as granularPimpleFoam sets it for itself
 #: (src/granularTransportModels/include/granularMalloc.H).  The overhead part
 #: runs both solvers with it, so that pimpleFoam's floor is not raised by
@@ -826,9 +831,9 @@ class Settings:
     steps: int = 30
     skip_steps: int = 5
     #: overhead: rounds of (granularPimpleFoam, pimpleFoam), alternating
-    overhead_rounds: int = 3
+    overhead_rounds: int = OVERHEAD_ROUNDS
     #: parallel: rounds of (1 rank, 2 ranks) runs to steady, alternating
-    parallel_rounds: int = 2
+    parallel_rounds: int = PARALLEL_ROUNDS
     baseline_budget: float | None = 600.0
     steady_budget: float | None = None
     baseline_dt: float | None = None
@@ -1415,11 +1420,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="first steps left out of the per-step cost (default: 5; --quick 2)")
     p.add_argument("--overhead-rounds", type=int, default=None,
                    help="overhead: rounds of the two solvers, alternating; the ratio "
-                        "is the median round's (default: 3; --quick 1)")
+                        f"is the median round's (default: {OVERHEAD_ROUNDS}; --quick 1)")
     p.add_argument("--parallel-rounds", type=int, default=None,
                    help="parallel: rounds of runs to steady on 1 and on 2 ranks, "
-                        "alternating; the speedup is the median round's (default: 2; "
-                        "--quick 1)")
+                        "alternating; the speedup is the median round's (default: "
+                        f"{PARALLEL_ROUNDS}; --quick 1)")
     p.add_argument("--baseline-budget", type=_budget, default="600", metavar="SECONDS",
                    help="wall-time budget of the baseline run; 0: none (default: %(default)s)")
     p.add_argument("--steady-budget", type=_budget, default="0", metavar="SECONDS",
@@ -1443,11 +1448,11 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
     if args.overhead_rounds is not None and args.overhead_rounds < 1:
         raise ValueError(f"--overhead-rounds must be >= 1, got {args.overhead_rounds}")
     rounds = args.overhead_rounds if args.overhead_rounds is not None else (
-        1 if args.quick else 3)
+        1 if args.quick else OVERHEAD_ROUNDS)
     if args.parallel_rounds is not None and args.parallel_rounds < 1:
         raise ValueError(f"--parallel-rounds must be >= 1, got {args.parallel_rounds}")
     parallel_rounds = args.parallel_rounds if args.parallel_rounds is not None else (
-        1 if args.quick else 2)
+        1 if args.quick else PARALLEL_ROUNDS)
     return Settings(mesh=args.mesh, workdir=args.workdir, quick=args.quick, skip=skip,
                     steps=steps, skip_steps=skip_steps, overhead_rounds=rounds,
                     parallel_rounds=parallel_rounds,

@@ -149,9 +149,12 @@ Usage
     pressure and viscous as OpenFOAM's forces function object takes them,
     F = sum(rho (p S_f + S_f . devReff)), M the
     momentum carried out through the boundary, sum(rho phi U), and W the
-    weight, rho g V, with g from constant/g.  A slowly creeping state whose
-    wall stress hardly changes but whose forces do not carry the weight is
-    then not taken for a steady state (docs/numerics.md, Findings 24, 26).
+    weight, rho g V, with g from constant/g.  A state whose wall stress
+    happened to change little over one interval but whose forces do not
+    carry the weight (an oscillating one) is then not taken for a steady
+    state (docs/numerics.md, Findings 24, 26).  A state in equilibrium that
+    creeps slowly passes this check: the force balance is no substitute for
+    a small steadyTolerance.
     b is logged with every check.
 
     An unknown patch (or wildcard/group selecting nothing) or a non-wall
