@@ -447,13 +447,11 @@ def test_overhead_runs_both_solvers_with_the_solvers_allocator(tmp_path, monkeyp
 
 def test_stock_pressure_solves_removes_the_tutorials_switch(tmp_path):
     """The overhead part's granular case solves p_rgh as pimpleFoam solves p:
-    PIMPLE finalSolverOnLastOuter (off in the tutorial, on here) is removed,
-    nothing else."""
+    PIMPLE finalSolverOnLastOuter (on in the tutorial) is removed, nothing
+    else."""
     case = tmp_path / "case"
     shutil.copytree(template_dir() / "system", case / "system")
-    assert FoamFile(case / "system" / "fvSolution")["PIMPLE"]["finalSolverOnLastOuter"] is False
-    with FoamFile(case / "system" / "fvSolution") as f:
-        f["PIMPLE"]["finalSolverOnLastOuter"] = True      # as a user may set it
+    assert FoamFile(case / "system" / "fvSolution")["PIMPLE"]["finalSolverOnLastOuter"] is True
     before = FoamFile(case / "system" / "fvSolution")["PIMPLE"].as_dict()
     assert bm.stock_pressure_solves(case) is True
     after = FoamFile(case / "system" / "fvSolution")["PIMPLE"].as_dict()

@@ -138,8 +138,10 @@ if (relaxationIndependentFlux)
 // Off by default: v1912's pimpleFoam selects them in the last inner
 // corrector of every outer corrector (pimpleControl::finalInnerIter), so
 // that each outer corrector solves p_rgh to p_rghFinal's tolerance.  On,
-// the p_rgh iterations halve, but two of the study's hardest silo cases
-// went astray (docs/numerics.md, Finding 24).
+// the other outer correctors stop at p_rgh's relTol: the tutorial's 0.001
+// gives the same steady states with 15-54% fewer p_rgh iterations
+// (docs/numerics.md, Finding 27); 0.01 let two of the study's hardest silo
+// cases go astray (Finding 24).
 const bool finalSolverOnLastOuter =
     pimple.dict().lookupOrDefault<bool>("finalSolverOnLastOuter", false);
 if (finalSolverOnLastOuter)

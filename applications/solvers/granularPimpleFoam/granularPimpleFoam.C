@@ -36,9 +36,11 @@ Description
     With PIMPLE { finalSolverOnLastOuter yes; } p_rgh is solved with
     p_rghFinal's settings in the last outer corrector only (v1912's
     pimpleFoam, and this solver by default, use them in every outer
-    corrector's last pressure corrector).  Half the p_rgh iterations, but
-    on two of the hardest silo cases the outer iteration went astray
-    (docs/numerics.md, Finding 24): off in the tutorial.
+    corrector's last pressure corrector); the others stop at p_rgh's
+    relTol.  The tutorial uses it with relTol 0.001: the same steady states
+    with 15-54% fewer p_rgh iterations (docs/numerics.md, Finding 27); with
+    relTol 0.01 the outer iteration went astray on two of the hardest silo
+    cases (Finding 24).
     theta is solved in each outer corrector after the pressure
     correctors and before the viscosity is updated.
 
