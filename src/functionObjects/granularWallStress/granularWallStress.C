@@ -486,20 +486,7 @@ bool Foam::functionObjects::granularWallStress::execute()
     const volScalarField& p = lookupObject<volScalarField>(pName_);
 
     const scalar rhoValue = rho();
-
-    // Kinematic (project convention) or dynamic pressure
-    scalar pScale = rhoValue;
-    if (p.dimensions() == dimPressure)
-    {
-        pScale = 1;
-    }
-    else if (p.dimensions() != dimPressure/dimDensity)
-    {
-        FatalErrorInFunction
-            << "Field " << pName_ << " has dimensions " << p.dimensions()
-            << ": expected a kinematic (p/rho) or a dynamic pressure"
-            << exit(FatalError);
-    }
+    const scalar pScale = pressureScale(p, rhoValue);
 
     volScalarField& sigmaN =
         mesh_.lookupObjectRef<volScalarField>(normalStressName_);
@@ -697,6 +684,28 @@ void Foam::functionObjects::granularWallStress::checkSteady
 }
 
 
+Foam::scalar Foam::functionObjects::granularWallStress::pressureScale
+(
+    const volScalarField& p,
+    const scalar rhoValue
+) const
+{
+    // Kinematic (project convention) or dynamic pressure
+    if (p.dimensions() == dimPressure)
+    {
+        return 1;
+    }
+    if (p.dimensions() != dimPressure/dimDensity)
+    {
+        FatalErrorInFunction
+            << "Field " << pName_ << " has dimensions " << p.dimensions()
+            << ": expected a kinematic (p/rho) or a dynamic pressure"
+            << exit(FatalError);
+    }
+    return rhoValue;
+}
+
+
 Foam::vector Foam::functionObjects::granularWallStress::readGravity
 (
     const dictionary& dict
@@ -748,7 +757,7 @@ Foam::scalar Foam::functionObjects::granularWallStress::forceBalance() const
     const surfaceScalarField* phiPtr = findObject<surfaceScalarField>("phi");
 
     const scalar rhoValue = rho();
-    const scalar pScale = (p.dimensions() == dimPressure) ? 1 : rhoValue;
+    const scalar pScale = pressureScale(p, rhoValue);
 
     // The viscous stress as OpenFOAM's forces function object takes it
     const tmp<volSymmTensorField> tdevReff(turb.devReff());

@@ -282,6 +282,11 @@ class granularWallStress
         //- Check the steady-state criterion; end the run when it is met
         void checkSteady(const volScalarField& sigmaN);
 
+        //- Factor from p to Pa: rho for a kinematic p, 1 for a dynamic
+        //  one; an error for other dimensions
+        scalar pressureScale(const volScalarField& p, const scalar rhoValue)
+            const;
+
         //- The relative vertical force balance b (steadyForceBalance)
         scalar forceBalance() const;
 
