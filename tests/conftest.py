@@ -7,6 +7,7 @@ The tests drive real OpenFOAM cases.  They need the environment of
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -58,6 +59,12 @@ def mpirun(np: int, args: list[str] | str, cwd: Path, log: str | None = None,
     return foam(["mpirun", "-np", str(np), "--oversubscribe", *args, "-parallel"],
                 cwd, log=log or f"log.{Path(args[0]).name}.parallel",
                 check=check, timeout=timeout)
+
+
+def logged_force_balances(log: str) -> list[float]:
+    """The force balance b of every granularWallStress steady check in a
+    solver log (steadyForceBalance), in order."""
+    return [float(m) for m in re.findall(r"; force balance (\S+) of the weight", log)]
 
 
 @pytest.fixture

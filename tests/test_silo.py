@@ -10,14 +10,13 @@ stress has the paper's shape; serial equals parallel.
 
 from __future__ import annotations
 
-import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import REPO, foam
+from conftest import REPO, foam, logged_force_balances
 from granularfoam import checks
 from granularfoam.results import read_wall_profile
 
@@ -60,10 +59,9 @@ def test_force_balance(serial):
 
 def _steady_check_balance(case: Path) -> float:
     """The force balance of granularWallStress's last steady check (log)."""
-    text = (case / "log.granularPimpleFoam").read_text()
-    found = re.findall(r"; force balance (\S+) of the weight", text)
+    found = logged_force_balances((case / "log.granularPimpleFoam").read_text())
     assert found, "no force balance in the steady checks (steadyForceBalance)"
-    return float(found[-1])
+    return found[-1]
 
 
 def test_steady_check_force_balance(serial, parallel):

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from foamlib import FoamFieldFile, FoamFile
 
-from conftest import copy_case, foam, mpirun
+from conftest import copy_case, foam, logged_force_balances, mpirun
 
 G = 9.81                       # |g| [m/s2]
 TABLE_HEADER = "# x y z sigma_n tau_w mu_w area"
@@ -449,8 +449,13 @@ def _column_approaching_steady(case_dir: Path, name: str, extrapolate: bool,
     less each second; granularWallStress checks the steady state every 1 s.
     Returns the logged change of every check, in order, and the time the
     run ended (asserted to have ended by the criterion)."""
-    out = _column_approaching_steady_log(case_dir, name, extrapolate, ratio,
-                                         tolerance, **entries)
+    return _checks_and_end(_column_approaching_steady_log(
+        case_dir, name, extrapolate, ratio, tolerance, **entries))
+
+
+def _checks_and_end(out: str) -> tuple[list[float], float]:
+    """The logged change of every steady check, and the time the run ended
+    by the criterion (asserted)."""
     checks = [float(m) for m in re.findall(r"steady check: sigma_n changed by (\S+)", out)]
     end = re.search(r"steady state reached at t = (\S+);", out)
     assert end, out[-2000:]
@@ -507,11 +512,6 @@ def test_steady_criterion_extrapolates_the_change_still_to_come(case_dir):
     assert 5 <= first_extra - first_plain <= 8
 
 
-def _logged_balances(out: str) -> np.ndarray:
-    return np.array([float(m) for m in
-                     re.findall(r"; force balance (\S+) of the weight", out)])
-
-
 def test_steady_criterion_requires_the_force_balance(case_dir):
     """steadyForceBalance: the column's forces carry its weight exactly, so
     the run ends where it ends without the check, and every check logs a
@@ -521,19 +521,18 @@ def test_steady_criterion_requires_the_force_balance(case_dir):
     run must not end at a 'steady state'."""
     ratio, tol = 0.8, 1e-3
     _, t_plain = _column_approaching_steady(case_dir, "plain", False, ratio, tol)
-    _, t_checked = _column_approaching_steady(case_dir, "balanced", False, ratio, tol,
-                                              steadyForceBalance=1e-3)
-    assert t_checked == t_plain
-    out = _column_approaching_steady_log(case_dir, "balanced-log", False, ratio, tol,
+    out = _column_approaching_steady_log(case_dir, "balanced", False, ratio, tol,
                                          steadyForceBalance=1e-3)
-    b = _logged_balances(out)
+    _, t_checked = _checks_and_end(out)
+    assert t_checked == t_plain
+    b = np.array(logged_force_balances(out))
     assert len(b) == t_plain - 1                          # checks at t = 2 .. t_plain
     assert np.all(np.abs(b) < 1e-10), b
 
     out = _column_approaching_steady_log(case_dir, "p_rgh", False, ratio, tol,
                                          steadyForceBalance=1e-3, p="p_rgh")
     assert "steady state reached" not in out
-    b = _logged_balances(out)
+    b = np.array(logged_force_balances(out))
     assert len(b) == 119                                  # every check to t = 120 s
     np.testing.assert_allclose(b, -1, atol=1e-10)
     # the wall stress did settle: without the balance, this run would have ended
