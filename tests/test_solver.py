@@ -390,6 +390,25 @@ def test_bad_flux_relaxation_factor_is_fatal(tmp_path, entries, message):
     _fails_before_first_step(proc, message, "system/fvSolution")
 
 
+@pytest.mark.parametrize("extrapolation, message", [
+    ({"interval": 1}, "Keyword interval in extrapolation must be an integer >= 2"),
+    ({"maxFactor": 0}, "Keyword maxFactor in extrapolation must be > 0"),
+    ({"minRatio": 1}, "Keyword minRatio in extrapolation must be in [0, 1)"),
+    ({"collinearity": 1.5}, "Keyword collinearity in extrapolation must be in (0, 1]"),
+    ({"interval": 20}, "PIMPLE extrapolation is for a steady iteration only"
+                       " (ddt(U) steadyState), not Euler"),
+])
+def test_bad_extrapolation_is_fatal(tmp_path, extrapolation, message):
+    """PIMPLE extrapolation: bad keywords, and a transient case (it would
+    jump over the time history), stop before the first step, naming the
+    keyword and the file."""
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "system" / "fvSolution") as fv:
+        fv["PIMPLE"]["extrapolation"] = extrapolation
+    proc = foam("granularPimpleFoam", case, check=False)
+    _fails_before_first_step(proc, message, "system/fvSolution")
+
+
 def test_relaxation_independent_flux_in_parallel(tmp_path):
     """The corrected cavity on 2 ranks (the box split half-way up) equals the serial one to 1e-9."""
     U1, p1 = _lid_cavity(tmp_path, 0.5, True)

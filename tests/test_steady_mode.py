@@ -65,6 +65,10 @@ def test_steady_mode_reaches_the_transients_steady_state(transient, steady):
     assert checks.steady_time(transient) is not None
     diff = profile_difference(steady, transient)
     assert diff < 1e-4, diff
+    # the tutorial's steady mode extrapolates (PIMPLE extrapolation): the
+    # comparison above is of an iteration that jumped at least once
+    log = (steady / "log.granularPimpleFoam").read_text()
+    assert "times the last change" in log, "the steady mode never extrapolated"
     fb = checks.force_balance(steady)
     assert abs(fb["residual"]) < 0.01, fb
 

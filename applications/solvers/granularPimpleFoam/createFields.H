@@ -143,6 +143,20 @@ autoPtr<incompressible::turbulenceModel> turbulence
     incompressible::turbulenceModel::New(U, phi, granular)
 );
 
+// PIMPLE { extrapolation { ... } }: a steady iteration moved on along its
+// slowest mode (steadyExtrapolation.H)
+steadyExtrapolation extrapolation
+(
+    mesh,
+    pimple.dict(),
+    U,
+    p_rgh,
+    phi,
+    granular.hasTheta()
+  ? &mesh.lookupObjectRef<volScalarField>(granular.theta().name())
+  : nullptr
+);
+
 #include "createMRF.H"
 #include "createFvOptions.H"
 

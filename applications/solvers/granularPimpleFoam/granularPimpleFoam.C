@@ -49,7 +49,11 @@ Description
     with 15-54% fewer p_rgh iterations (docs/numerics.md); with relTol 0.01
     the outer iteration went astray on two of the hardest silo cases.
     The granular model is corrected (theta solved, then nu updated) in each
-    outer corrector after the pressure correctors.
+    outer corrector after the pressure correctors.  With
+    PIMPLE { extrapolation { interval 20; } } a steady iteration is moved on
+    to where its slowest mode is heading whenever the last changes of U and
+    theta show one mode decaying geometrically (steadyExtrapolation.H): the
+    same fixed point in fewer iterations (docs/performance.md).
 
 Usage
     \b granularPimpleFoam [OPTIONS]
@@ -67,6 +71,7 @@ Usage
         relaxationIndependentFlux | face flux of the unrelaxed U equation | no | no
         fluxRelaxationFactor     | face flux of the U equation relaxed by this factor, in (0, 1] | no | U's own factor
         finalSolverOnLastOuter   | p_rghFinal's settings in the last outer corrector only | no | no
+        extrapolation            | steady iteration only: move it on along its slowest mode (steadyExtrapolation.H) | no | off
     \endtable
     relaxationIndependentFlux yes and fluxRelaxationFactor exclude each
     other.  A steady iteration (ddtSchemes steadyState, one outer corrector)
@@ -100,6 +105,7 @@ Usage
 #include "fvCFD.H"
 #include "granularModel.H"
 #include "turbulentTransportModel.H"
+#include "steadyExtrapolation.H"
 #include "pimpleControl.H"
 #include "fvOptions.H"
 #include "uniformDimensionedFields.H"
@@ -174,6 +180,13 @@ int main(int argc, char *argv[])
             // then the viscosity
             granular.correct();
             turbulence->correct();
+        }
+
+        // A steady iteration: moved on along its slowest mode when the last
+        // changes show one (PIMPLE extrapolation; steadyExtrapolation.H)
+        if (extrapolation.correct())
+        {
+            p == p_rgh + gh;
         }
 
         #include "checkFields.H"

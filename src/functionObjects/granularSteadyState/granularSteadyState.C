@@ -296,8 +296,12 @@ Foam::functionObjects::runTimeControls::granularSteadyState::granularSteadyState
     phiName_(dict.lookupOrDefault<word>("phi", "phi")),
     g_(Zero),
     refTime_(-1),
+    refIndex_(-1),
     ref_(),
     lastChange_(-1),
+    lastRatio_(-1),
+    ratioFloor_(0),
+    settle_(0),
     lastCheck_()
 {
     if (!(tolerance_ > 0))
@@ -408,6 +412,29 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
             return notSteady();
         }
 
+        // A jump of the steady iteration since the reference: start again
+        const label jumpIndex =
+            mesh_.data::lookupOrDefault<label>("steadyExtrapolation", -1);
+        if (jumpIndex > refIndex_)
+        {
+            Info<< type() << " " << name() << " steady check: the iteration"
+                << " was extrapolated at time index " << jumpIndex
+                << " within the last interval; the check starts again"
+                << endl;
+            if (lastRatio_ > 0 && lastRatio_ < 1)
+            {
+                ratioFloor_ = lastRatio_;
+            }
+            lastChange_ = -1;
+            lastRatio_ = -1;
+            refTime_ = -1;
+            settle_ = 3;
+        }
+    }
+
+    if (refTime_ >= 0)
+    {
+
         // Largest change of sigma_n over the interval, relative to the
         // largest |sigma_n| on the sampled walls; the smallest sigma_n
         scalar maxChange = 0;
@@ -440,7 +467,12 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
         if (extrapolate_)
         {
             // Geometric decay c, c r, c r^2, ...: still to come c r/(1 - r)
-            const scalar ratio = lastChange_ > 0 ? change/lastChange_ : GREAT;
+            scalar ratio = lastChange_ > 0 ? change/lastChange_ : GREAT;
+            lastRatio_ = ratio < GREAT ? ratio : -1;
+            if (ratioFloor_ > 0)
+            {
+                ratio = max(ratio < GREAT ? ratio : 0, ratioFloor_);
+            }
             const scalar remaining =
                 ratio < 1 ? change*ratio/(1 - ratio) : GREAT;
             check << "; decay ratio ";
@@ -460,6 +492,15 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
                 reason =
                     "force balance above forceBalance "
                   + Foam::name(forceBalance_);
+                steady = false;
+            }
+        }
+        if (settle_ > 0)
+        {
+            --settle_;
+            if (steady)
+            {
+                reason = "settling after the extrapolation";
                 steady = false;
             }
         }
@@ -496,6 +537,7 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
         ref_[i] = sigmaN.boundaryField()[patchIDs_[i]];
     }
     refTime_ = t;
+    refIndex_ = time.timeIndex();
 
     return notSteady();
 }

@@ -51,6 +51,18 @@ Description
     (or is stopped) without the steady state stops with an error after its
     last write, naming the last check, so that the exit status is not 0.
 
+    A steady iteration extrapolated along its slowest mode (the solver's
+    PIMPLE extrapolation, which records the time index of its last jump in
+    the mesh's data dictionary as steadyExtrapolation) jumps between two
+    iterations: an interval with a jump in it is not a change of the
+    iteration, so the check starts again from the state after the jump.
+    The decay ratio before the jump, that of the iteration's slowest mode,
+    is then the smallest ratio the change still to come is computed with:
+    right after a jump the faster modes it excites decay first, and the
+    ratio of two changes alone would promise too little still to come.
+    Nor is a state steady at the first three checks after a jump: the
+    change it excites can pass through a small value before it decays.
+
     The condition takes the forces and sigma_n of the current time step:
     the granularWallStress and forces function objects must come before
     the runTimeControl in \c functions (checked).  The reference profile is
@@ -225,11 +237,23 @@ class granularSteadyState
         //- Time of the reference profile, -1 if none
         scalar refTime_;
 
+        //- Time index of the reference profile
+        label refIndex_;
+
         //- Reference sigma_n on each sampled wall
         List<scalarField> ref_;
 
         //- The change over the last interval, -1 if none
         scalar lastChange_;
+
+        //- Decay ratio of the last check (-1: none)
+        scalar lastRatio_;
+
+        //- Smallest decay ratio after a jump of the iteration (0: none)
+        scalar ratioFloor_;
+
+        //- Checks still to come after a jump before the state may be steady
+        label settle_;
 
         //- The last check, for the message at the end
         string lastCheck_;
