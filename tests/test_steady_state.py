@@ -161,17 +161,36 @@ def test_unbalanced_forces_never_pass_and_fail_at_the_end_time(case_dir):
 def test_negative_wall_stress_never_passes(case_dir):
     """The top pressure approaching -20 m2/s2 (g H = 9.81 m2/s2): the wall
     normal stress settles, negative on every wall, and the forces still
-    balance.
-    Not steady with the default negativeStressTolerance (1e-3); with a
-    tolerance above the stress ratio the same run ends steady."""
-    out = _run(_column(case_dir, "pulled", top=-20.0, end_time=60, forceBalance=1e-3,
-                       failAtEnd=False))
-    assert "steady state reached" not in out
+    balance.  Not steady with the default negativeStressTolerance (1e-3):
+    once it has converged in every other respect the state is written and
+    the run stops with an error naming the keyword, the face and the file
+    (with failAtEnd no: it ends there, not steady, exit status 0), instead
+    of iterating to the end time.  With a tolerance above the stress ratio
+    the same run ends steady."""
+    case = _column(case_dir, "pulled", top=-20.0, end_time=60, forceBalance=1e-3)
+    proc = foam("granularPimpleFoam", case, check=False)
+    out = proc.stdout
+    assert proc.returncode != 0 and "steady state reached" not in out
     smallest = [float(m) for m in re.findall(r"smallest sigma_n (\S+) of the largest", out)]
-    assert len(smallest) == 59 and max(smallest) < -0.1
+    assert smallest and max(smallest) < -0.1
     assert "(sigma_n below -negativeStressTolerance 0.001 of the largest: " \
         "not steady)" in out
     assert np.all(np.abs(logged_force_balances(out)) < 1e-9)
+    fatal = out[out.index("FOAM FATAL IO ERROR"):]
+    m = re.search(r"converged at t = (\S+) to a state with the wall in tension, "
+                  r"sigma_n = (\S+) \((\S+) of the largest \|sigma_n\|\) at \(", fatal)
+    assert m, fatal[:1500]
+    t_stop = float(m.group(1))
+    assert t_stop < 60 and float(m.group(3)) == pytest.approx(smallest[-1], rel=1e-6)
+    assert "below -negativeStressTolerance 0.001" in fatal
+    assert "system/controlDict.functions.steadyState.conditions.steady" in fatal
+    assert (case / m.group(1) / "U").is_file()            # written for inspection
+
+    out = _run(_column(case_dir, "pulled-allowed-to-end", top=-20.0, end_time=60,
+                       forceBalance=1e-3, failAtEnd=False))
+    assert "steady state reached" not in out
+    assert f"converged at t = {m.group(1)} with the wall in tension at (" in out
+
     _, t_end = _checks_and_end(_run(_column(case_dir, "allowed", top=-20.0,
                                             forceBalance=1e-3,
                                             negativeStressTolerance=10)))

@@ -440,19 +440,35 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
         scalar maxChange = 0;
         scalar maxSigma = 0;
         scalar minSigma = GREAT;
+        vector minAt(Zero);
         forAll(patchIDs_, i)
         {
-            const scalarField& s = sigmaN.boundaryField()[patchIDs_[i]];
+            const label patchi = patchIDs_[i];
+            const scalarField& s = sigmaN.boundaryField()[patchi];
             forAll(s, facei)
             {
                 maxChange = max(maxChange, mag(s[facei] - ref_[i][facei]));
                 maxSigma = max(maxSigma, mag(s[facei]));
-                minSigma = min(minSigma, s[facei]);
+                if (s[facei] < minSigma)
+                {
+                    minSigma = s[facei];
+                    minAt = mesh_.boundary()[patchi].Cf()[facei];
+                }
             }
         }
         reduce(maxChange, maxOp<scalar>());
         reduce(maxSigma, maxOp<scalar>());
-        reduce(minSigma, minOp<scalar>());
+        {
+            // The face centre of the smallest sigma_n, from the rank that
+            // holds it
+            const scalar localMin = minSigma;
+            reduce(minSigma, minOp<scalar>());
+            if (localMin != minSigma)
+            {
+                minAt = vector::uniform(-GREAT);
+            }
+            reduce(minAt, maxOp<vector>());
+        }
         const scalar change = maxChange/max(maxSigma, VSMALL);
         const scalar minRatio = minSigma/max(maxSigma, VSMALL);
 
@@ -505,12 +521,14 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
             }
         }
         check << "; smallest sigma_n " << minRatio << " of the largest";
+        bool tension = false;
         if (steady && minRatio < -negativeTolerance_)
         {
             reason =
                 "sigma_n below -negativeStressTolerance "
               + Foam::name(negativeTolerance_) + " of the largest";
             steady = false;
+            tension = true;
         }
         if (!reason.empty())
         {
@@ -522,6 +540,32 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
 
         Info<< type() << " " << name() << " steady check: "
             << lastCheck_.c_str() << endl;
+
+        // Converged, but pulling on a wall: iterating on will not change
+        // that.  The state is written for inspection, then the run stops
+        // (an error with failAtEnd)
+        if (tension)
+        {
+            Time& runTime = const_cast<Time&>(time);
+            runTime.writeNow();
+            if (failAtEnd_)
+            {
+                FatalIOErrorInFunction(dict_)
+                    << type() << " " << name() << ": converged at t = "
+                    << time.timeName() << " to a state with the wall in"
+                    << " tension, sigma_n = " << minSigma << " ("
+                    << minRatio << " of the largest |sigma_n|) at " << minAt
+                    << ", below -negativeStressTolerance "
+                    << negativeTolerance_ << ": not a steady granular"
+                    << " discharge (written for inspection; last check: "
+                    << lastCheck_.c_str() << ")" << exit(FatalIOError);
+            }
+            Info<< type() << " " << name() << ": converged at t = "
+                << time.timeName() << " with the wall in tension at "
+                << minAt << "; written, ending the run (not steady)" << endl;
+            runTime.writeAndEnd();
+            return false;
+        }
 
         if (steady)
         {

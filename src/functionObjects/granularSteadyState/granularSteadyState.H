@@ -41,7 +41,11 @@ Description
       does not carry the weight and is not steady;
     - no wall normal stress below -negativeStressTolerance times the
       largest |sigma_n|: a steady granular state does not pull on its
-      walls.
+      walls.  A state that meets everything else but this has converged
+      to something that is not a granular discharge, and iterating on
+      would not change it: it is written, and the run stops with an error
+      naming the face (with failAtEnd no: it ends without one, not
+      steady).
 
     Each check is logged on one line (the change, the decay ratio and the
     change still to come, b, the smallest sigma_n over the largest), and the
