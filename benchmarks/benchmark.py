@@ -788,7 +788,8 @@ def run_baseline(workdir: Path, mesh: str, mesh_from: Path, dt: float,
     ``mesh_from``.  Ends at the steady criterion, ``end_time`` or the budget."""
     case = _fresh_tutorial(workdir / mesh / "baseline-np1")
     shutil.copytree(mesh_from / "constant" / "polyMesh", case / "constant" / "polyMesh")
-    for name in ("geometry.json",):
+    # the mesh's free-surface height (granularfoam-mesh writes it with the mesh)
+    for name in ("geometry.json", "constant/hRef"):
         if (mesh_from / name).is_file():
             shutil.copy2(mesh_from / name, case / name)
     shutil.copytree(case / "0.orig", case / "0")

@@ -267,6 +267,22 @@ def test_newtonian_case_from_a_granular_state(tmp_path):
     assert bm.cell_count(n) == 1200
 
 
+def test_the_baseline_runs_on_the_tutorials_mesh(tmp_path):
+    """The baseline case made from a meshed tutorial (its mesh, geometry and
+    free-surface height copied) runs: two steps at its fixed dt, one outer
+    corrector, no error."""
+    src = setup_silo_case(tmp_path / "silo", "coarse")
+    assert (src / "constant" / "hRef").is_file()
+    rec = bm.run_baseline(tmp_path / "work", "coarse", src, 0.05,
+                          bm.Reporter(io.StringIO()), None, end_time=0.1)
+    case = tmp_path / "work" / "coarse" / "baseline-np1"
+    assert (case / "constant" / "hRef").read_bytes() == \
+        (src / "constant" / "hRef").read_bytes()
+    assert rec.status == "ended" and rec.reason is None, rec
+    assert rec.steps == 2 and rec.time_reached == pytest.approx(0.1)
+    assert bm.fixed_outer_correctors(case) == 1
+
+
 def test_parts_give_nan_when_the_default_method_is_not_steady(tmp_path, monkeypatch):
     """A tutorial run that diverged: no baseline and no 2-rank run are started,
     the numbers are nan with the reason, and the last line still parses."""

@@ -143,6 +143,13 @@ class steadyExtrapolation
     }
 
 
+    void snapshotAll()
+    {
+        snapshot(U_); snapshot(p_); snapshot(phi_);
+        if (theta_.valid()) { snapshot(theta_()); }
+    }
+
+
 public:
 
     steadyExtrapolation
@@ -227,8 +234,7 @@ public:
 
         if (!U_.last.valid())
         {
-            snapshot(U_); snapshot(p_); snapshot(phi_);
-            if (theta_.valid()) { snapshot(theta_()); }
+            snapshotAll();
             return false;
         }
 
@@ -275,8 +281,7 @@ public:
         if (!agree)
         {
             if (ok) { Info<< endl; }
-            snapshot(U_); snapshot(p_); snapshot(phi_);
-            if (theta_.valid()) { snapshot(theta_()); }
+            snapshotAll();
             return false;
         }
 
@@ -309,8 +314,7 @@ public:
         U_.clear(); p_.clear(); phi_.clear();
         if (theta_.valid()) { theta_().clear(); }
         lastRatio_ = -1;
-        snapshot(U_); snapshot(p_); snapshot(phi_);
-        if (theta_.valid()) { snapshot(theta_()); }
+        snapshotAll();
 
         const_cast<fvMesh&>(mesh_).data::set
         (
