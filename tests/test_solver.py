@@ -395,6 +395,8 @@ def test_bad_flux_relaxation_factor_is_fatal(tmp_path, entries, message):
     ({"maxFactor": 0}, "Keyword maxFactor in extrapolation must be > 0"),
     ({"minRatio": 1}, "Keyword minRatio in extrapolation must be in [0, 1)"),
     ({"collinearity": 1.5}, "Keyword collinearity in extrapolation must be in (0, 1]"),
+    ({"spacing": 2}, "Keyword spacing in extrapolation must be an integer >= 3"),
+    ({"maxJumps": -1}, "Keyword maxJumps in extrapolation must be an integer >= 0"),
     ({"interval": 20}, "PIMPLE extrapolation is for a steady iteration only"
                        " (ddt(U) steadyState), not Euler"),
 ])

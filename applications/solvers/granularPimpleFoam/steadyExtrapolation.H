@@ -16,19 +16,24 @@ Description
     `interval` iterations the change d_k of U and theta (if the law has it)
     since the last snapshot is compared with the one before:
     r = <d_k, d_k-1>/<d_k-1, d_k-1> (volume-weighted) per field.  When the
-    two changes are parallel in every field (cosine above `collinearity`),
+    two changes are parallel in U and in theta (cosine above
+    `collinearity`; p_rgh, whose changes also hold those of its loosely
+    converged solves, moves with them but is not compared),
     the fields' r agree with each other and with the previous snapshot's
     within `ratioTolerance`, and minRatio < r < 1, U, p_rgh, theta and the
     face flux phi are moved on by d_k min(r/(1 - r), maxFactor), with theta
-    kept above half its value.  The iteration then goes on from there; a
-    jump does not change its fixed point, only how soon it is reached.
-    After a jump the history starts again, so the next one comes three
-    snapshots later at the earliest.
+    kept above half its value (a jump that this would cut below one times
+    d_k is not taken).  The iteration then goes on from there; a jump does
+    not change its fixed point, only how soon it is reached.  Jumps are at
+    least `spacing` snapshots apart, so that the steady criterion, which
+    settles for a few checks after each, can see the iteration between
+    them; there are at most `maxJumps`.  A frozen theta (solveTheta false)
+    does not change, so nothing is extrapolated then.
 
     The time index of the last jump is in the mesh's data dictionary
-    (keyword steadyExtrapolation), where granularSteadyState reads it: a
-    check interval that contains a jump does not count as a change of the
-    iteration.
+    (keyword steadyExtrapolation; -1 before the first), where
+    granularSteadyState reads it: a check interval that contains a jump
+    does not count as a change of the iteration.
 
     \verbatim
         PIMPLE
@@ -40,6 +45,8 @@ Description
                 minRatio        0.5;    // faster modes need no help
                 collinearity    0.99;
                 ratioTolerance  0.03;
+                spacing         5;      // snapshots between jumps, >= 3
+                maxJumps        10;
             }
         }
     \endverbatim
@@ -77,6 +84,10 @@ class steadyExtrapolation
     scalar collinearity_;
     scalar ratioTolerance_;
     scalar lastRatio_;
+    label spacing_;
+    label maxJumps_;
+    label nJumps_;
+    label sinceJump_;
 
     history<volVectorField> U_;
     history<volScalarField> p_;
@@ -122,7 +133,7 @@ class steadyExtrapolation
             if (d0d0 > VSMALL && dd > VSMALL)
             {
                 ratio = dd0/d0d0;
-                cosine = dd0/Foam::sqrt(d0d0*dd);
+                cosine = dd0/(Foam::sqrt(d0d0)*Foam::sqrt(dd));
                 ok = true;
             }
         }
@@ -170,6 +181,10 @@ public:
         collinearity_(0.99),
         ratioTolerance_(0.03),
         lastRatio_(-1),
+        spacing_(5),
+        maxJumps_(10),
+        nJumps_(0),
+        sinceJump_(labelMax),
         U_(U),
         p_(p_rgh),
         theta_(),
@@ -181,6 +196,8 @@ public:
         }
         const dictionary& dict = pimpleDict.subDict("extrapolation");
         interval_ = dict.lookupOrDefault<label>("interval", interval_);
+        spacing_ = dict.lookupOrDefault<label>("spacing", spacing_);
+        maxJumps_ = dict.lookupOrDefault<label>("maxJumps", maxJumps_);
         maxFactor_ = dict.lookupOrDefault<scalar>("maxFactor", maxFactor_);
         minRatio_ = dict.lookupOrDefault<scalar>("minRatio", minRatio_);
         collinearity_ =
@@ -197,6 +214,8 @@ public:
                 << exit(FatalIOError);
         };
         if (interval_ < 2) { bad("interval", "an integer >= 2"); }
+        if (spacing_ < 3) { bad("spacing", "an integer >= 3"); }
+        if (maxJumps_ < 0) { bad("maxJumps", "an integer >= 0"); }
         if (!(maxFactor_ > 0)) { bad("maxFactor", "> 0"); }
         if (!(minRatio_ >= 0 && minRatio_ < 1)) { bad("minRatio", "in [0, 1)"); }
         if (!(collinearity_ > 0 && collinearity_ <= 1))
@@ -218,9 +237,13 @@ public:
         {
             theta_.reset(new history<volScalarField>(*thetaPtr));
         }
+        // Known to granularSteadyState from the start (also after a
+        // restart, whose state may be one just after a jump)
+        const_cast<fvMesh&>(mesh).data::set("steadyExtrapolation", label(-1));
         Info<< "Steady iteration extrapolated along its slowest mode every "
-            << interval_ << " iterations (maxFactor " << maxFactor_ << ")"
-            << nl << endl;
+            << interval_ << " iterations (maxFactor " << maxFactor_
+            << ", at least " << spacing_ << " snapshots apart, at most "
+            << maxJumps_ << " jumps)" << nl << endl;
     }
 
     //- After an iteration: a snapshot every interval iterations, and a
@@ -231,6 +254,8 @@ public:
         {
             return false;
         }
+
+        if (sinceJump_ < labelMax) { ++sinceJump_; }
 
         if (!U_.last.valid())
         {
@@ -269,7 +294,8 @@ public:
          && cosMin > collinearity_
          && rMax - rMin < ratioTolerance_
          && ratio > minRatio_ && ratio < 1
-         && lastRatio_ > 0 && mag(ratio - lastRatio_) < ratioTolerance_;
+         && lastRatio_ > 0 && mag(ratio - lastRatio_) < ratioTolerance_
+         && sinceJump_ >= spacing_ && nJumps_ < maxJumps_;
 
         if (ok)
         {
@@ -301,6 +327,13 @@ public:
             }
             reduce(factor, minOp<scalar>());
         }
+        if (factor < 1)
+        {
+            Info<< "; not moved on (theta would fall below half its value)"
+                << endl;
+            snapshotAll();
+            return false;
+        }
 
         Info<< "; moved on by " << factor << " times the last change" << endl;
 
@@ -315,6 +348,8 @@ public:
         if (theta_.valid()) { theta_().clear(); }
         lastRatio_ = -1;
         snapshotAll();
+        ++nJumps_;
+        sinceJump_ = 0;
 
         const_cast<fvMesh&>(mesh_).data::set
         (

@@ -421,9 +421,11 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
                 << " was extrapolated at time index " << jumpIndex
                 << " within the last interval; the check starts again"
                 << endl;
-            if (lastRatio_ > 0 && lastRatio_ < 1)
+            // The ratio before the jump is the slowest mode's only if it
+            // was not itself taken while settling after an earlier jump
+            if (settle_ == 0 && lastRatio_ > 0 && lastRatio_ < 1)
             {
-                ratioFloor_ = lastRatio_;
+                ratioFloor_ = max(ratioFloor_, lastRatio_);
             }
             lastChange_ = -1;
             lastRatio_ = -1;
@@ -463,7 +465,9 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
             // holds it
             const scalar localMin = minSigma;
             reduce(minSigma, minOp<scalar>());
-            if (localMin != minSigma)
+            label owner = localMin == minSigma ? Pstream::myProcNo() : labelMax;
+            reduce(owner, minOp<label>());
+            if (Pstream::myProcNo() != owner)
             {
                 minAt = vector::uniform(-GREAT);
             }
@@ -547,9 +551,9 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
         if (tension)
         {
             Time& runTime = const_cast<Time&>(time);
-            runTime.writeNow();
             if (failAtEnd_)
             {
+                runTime.writeNow();
                 FatalIOErrorInFunction(dict_)
                     << type() << " " << name() << ": converged at t = "
                     << time.timeName() << " to a state with the wall in"
@@ -573,6 +577,13 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
                 << time.timeName() << "; writing and ending the run" << endl;
             return true;
         }
+    }
+
+    // The first reference of a run whose solver extrapolates: the state may
+    // be one just after a jump (a restart), so it settles as after one
+    if (refIndex_ < 0 && mesh_.data::found("steadyExtrapolation"))
+    {
+        settle_ = 3;
     }
 
     ref_.setSize(patchIDs_.size());

@@ -44,7 +44,7 @@ Description
       walls.  A state that meets everything else but this has converged
       to something that is not a granular discharge, and iterating on
       would not change it: it is written, and the run stops with an error
-      naming the face (with failAtEnd no: it ends without one, not
+      naming the face centre (with failAtEnd no: it ends without one, not
       steady).
 
     Each check is logged on one line (the change, the decay ratio and the
@@ -66,6 +66,9 @@ Description
     ratio of two changes alone would promise too little still to come.
     Nor is a state steady at the first three checks after a jump: the
     change it excites can pass through a small value before it decays.
+    The same holds for the first checks of a run whose solver extrapolates
+    (the data dictionary has the keyword from the start): a restart may
+    begin just after a jump.
 
     The condition takes the forces and sigma_n of the current time step:
     the granularWallStress and forces function objects must come before
