@@ -425,7 +425,7 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
             // was not itself taken while settling after an earlier jump
             if (settle_ == 0 && lastRatio_ > 0 && lastRatio_ < 1)
             {
-                ratioFloor_ = max(ratioFloor_, lastRatio_);
+                ratioFloor_ = lastRatio_;
             }
             lastChange_ = -1;
             lastRatio_ = -1;

@@ -60,8 +60,10 @@ Description
     the mesh's data dictionary as steadyExtrapolation) jumps between two
     iterations: an interval with a jump in it is not a change of the
     iteration, so the check starts again from the state after the jump.
-    The decay ratio before the jump, that of the iteration's slowest mode,
-    is then the smallest ratio the change still to come is computed with:
+    The decay ratio before the jump, that of the iteration's slowest mode
+    (the last one taken from a check that was not itself settling after an
+    earlier jump), is then the smallest ratio the change still to come is
+    computed with:
     right after a jump the faster modes it excites decay first, and the
     ratio of two changes alone would promise too little still to come.
     Nor is a state steady at the first three checks after a jump: the
