@@ -267,8 +267,8 @@ public:
         scalar rMin = GREAT, rMax = -GREAT, cosMin = GREAT;
         bool ok = true;
         // U and theta carry the slow mode; p_rgh's changes also hold those
-        // of its loosely converged solves, so it moves with them but does
-        // not vote
+        // of its loosely converged solves, so it moves with them (from its
+        // last snapshot) but is not compared
         auto take = [&](bool valid, scalar r, scalar c)
         {
             ok = ok && valid;
@@ -286,7 +286,6 @@ public:
             valid = compare(theta_(), r, c);
             take(valid, r, c);
         }
-        compare(p_, r, c);
 
         const scalar ratio = 0.5*(rMin + rMax);
         const bool agree =
@@ -311,7 +310,8 @@ public:
             return false;
         }
 
-        scalar factor = min(ratio/(1 - ratio), maxFactor_);
+        const scalar step = min(ratio/(1 - ratio), maxFactor_);
+        scalar factor = step;
         if (theta_.valid())
         {
             // theta stays above half its value: the factor is cut if needed
@@ -327,7 +327,7 @@ public:
             }
             reduce(factor, minOp<scalar>());
         }
-        if (factor < 1)
+        if (factor < min(step, scalar(1)))
         {
             Info<< "; not moved on (theta would fall below half its value)"
                 << endl;

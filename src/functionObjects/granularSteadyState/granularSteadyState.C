@@ -430,13 +430,12 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
             lastChange_ = -1;
             lastRatio_ = -1;
             refTime_ = -1;
-            settle_ = 3;
+            settle_ = settleChecks_;
         }
     }
 
     if (refTime_ >= 0)
     {
-
         // Largest change of sigma_n over the interval, relative to the
         // largest |sigma_n| on the sampled walls; the smallest sigma_n
         scalar maxChange = 0;
@@ -583,7 +582,7 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
     // be one just after a jump (a restart), so it settles as after one
     if (refIndex_ < 0 && mesh_.data::found("steadyExtrapolation"))
     {
-        settle_ = 3;
+        settle_ = settleChecks_;
     }
 
     ref_.setSize(patchIDs_.size());

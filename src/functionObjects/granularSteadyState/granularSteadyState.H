@@ -261,6 +261,10 @@ class granularSteadyState
         //- Smallest decay ratio after a jump of the iteration (0: none)
         scalar ratioFloor_;
 
+        //- Checks after a jump (or the first reference of an extrapolated
+        //  run) at which the state is not yet steady
+        static const label settleChecks_ = 3;
+
         //- Checks still to come after a jump before the state may be steady
         label settle_;
 
