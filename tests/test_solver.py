@@ -177,6 +177,42 @@ def test_linearised_heating_keeps_the_steady_state_where_nu_is_capped(tmp_path):
     assert np.abs(th1 / th0 - 1).max() < 1e-6
 
 
+def test_theta_source_relaxation_keeps_the_steady_state(tmp_path):
+    """fvSolution's thetaSource relaxation factor (the heating and cooling
+    under-relaxed on their own) changes the path, not the steady state: the
+    plane shear layer with thetaSource 0.3 against none, 1e-6 apart at
+    steady state, and visibly apart on the way there."""
+    results = {}
+    for factor in (None, 0.3):
+        case = _shear_case(tmp_path / str(factor))
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["endTime"] = 400
+            cd["writeInterval"] = 5
+        if factor is not None:
+            with FoamFile(case / "system" / "fvSolution") as fv:
+                fv["relaxationFactors"] = {"equations": {
+                    "thetaSource": factor, "thetaSourceFinal": factor}}
+        foam("granularPimpleFoam", case)
+        results[factor] = {t: (_field(case, t, "U")[:, 0], _field(case, t, "theta"))
+                           for t in ("5", "400")}
+    (u0, th0), (u1, th1) = results[None]["400"], results[0.3]["400"]
+    assert np.abs(u1 - u0).max() / SHEAR.V < 1e-6
+    assert np.abs(th1 / th0 - 1).max() < 1e-6
+    early0, early1 = results[None]["5"][1], results[0.3]["5"][1]
+    assert np.abs(early1 / early0 - 1).max() > 1e-4      # the relaxation acts
+
+
+@pytest.mark.parametrize("factor", [0, 1.5])
+def test_bad_theta_source_relaxation_is_fatal(tmp_path, factor):
+    case = _shear_case(tmp_path)
+    with FoamFile(case / "system" / "fvSolution") as fv:
+        fv["relaxationFactors"] = {"equations": {"thetaSource": factor}}
+    proc = foam("granularPimpleFoam", case, check=False)
+    _fails_before_first_step(
+        proc, f"The relaxation factor of thetaSource (relaxationFactors equations)"
+        f" must be in (0, 1], not {factor}", "system/fvSolution")
+
+
 def test_serial_equals_parallel(tmp_path):
     """The shear layer on 1 and on 2 MPI ranks agrees to 1e-8."""
     serial = _shear_case(tmp_path / "serial")

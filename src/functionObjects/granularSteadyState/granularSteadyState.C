@@ -485,9 +485,13 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
         string reason;
         if (extrapolate_)
         {
-            // Geometric decay c, c r, c r^2, ...: still to come c r/(1 - r)
-            scalar ratio = lastChange_ > 0 ? change/lastChange_ : GREAT;
-            lastRatio_ = ratio < GREAT ? ratio : -1;
+            // Geometric decay c, c r, c r^2, ...: still to come c r/(1 - r).
+            // The larger of the last two ratios: a decay that oscillates (a
+            // pair of complex modes) makes the ratio alternate between
+            // checks, and the smaller one would promise too little to come
+            const scalar raw = lastChange_ > 0 ? change/lastChange_ : -1;
+            scalar ratio = raw >= 0 ? max(raw, lastRatio_) : GREAT;
+            lastRatio_ = raw;
             if (ratioFloor_ > 0)
             {
                 ratio = max(ratio < GREAT ? ratio : 0, ratioFloor_);

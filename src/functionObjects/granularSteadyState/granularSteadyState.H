@@ -20,8 +20,10 @@ Description
     steady when, at one check, all of these hold:
     - c < tolerance;
     - with \c extrapolate: the change still to come if the changes decay
-      geometrically, c r/(1 - r) with r = c/c0 the ratio of the last two
-      changes, is below the tolerance too (r >= 1: not decaying); or
+      geometrically, c r/(1 - r), is below the tolerance too, with r the
+      larger of the last two ratios of successive changes (c/c0 and the
+      one before; a decay that oscillates makes them alternate) and
+      r >= 1 not decaying; or
       c < tolerance/100 on its own.  A slow approach (fine meshes) passes
       the plain test while the profile still has several times the
       tolerance to go;
@@ -255,7 +257,8 @@ class granularSteadyState
         //- The change over the last interval, -1 if none
         scalar lastChange_;
 
-        //- Decay ratio of the last check (-1: none)
+        //- Ratio c/c0 of the last check's change to the one before (-1:
+        //  none)
         scalar lastRatio_;
 
         //- Smallest decay ratio after a jump of the iteration (0: none)

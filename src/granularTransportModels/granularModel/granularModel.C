@@ -169,6 +169,31 @@ void Foam::granularModel::checkTheta() const
 }
 
 
+Foam::scalar Foam::granularModel::sourceRelaxationFactor
+(
+    const bool finalIter
+) const
+{
+    const fvMesh& mesh = U_.mesh();
+    const word name(thetaPtr_().name() + (finalIter ? "SourceFinal" : "Source"));
+    if (!mesh.relaxEquation(name))
+    {
+        return 1;
+    }
+    const scalar factor = mesh.equationRelaxationFactor(name);
+    if (!(factor > 0 && factor <= 1))
+    {
+        const dictionary& relaxDict =
+            mesh.solutionDict().subDict("relaxationFactors");
+        FatalIOErrorInFunction(relaxDict)
+            << "The relaxation factor of " << name << " (relaxationFactors"
+            << " equations) must be in (0, 1], not " << factor << nl
+            << "    in file system/fvSolution" << exit(FatalIOError);
+    }
+    return factor;
+}
+
+
 void Foam::granularModel::solveThetaEqn()
 {
     const fvMesh& mesh = U_.mesh();
@@ -240,6 +265,12 @@ void Foam::granularModel::solveThetaEqn()
         {
             tThetaA = law_->thetaActivation();
         }
+        const scalar beta =
+            1/sourceRelaxationFactor
+            (
+                mesh.data::lookupOrDefault<bool>("finalIteration", false)
+            )
+          - 1;
         const scalarField& nuI = nu_.primitiveField();
         const scalarField& gd = gammaDot_.primitiveField();
         const scalarField& pI = p.primitiveField();
@@ -253,9 +284,12 @@ void Foam::granularModel::solveThetaEqn()
             const scalar tStar = linearisedHeating_ ? tThetaA()[celli] : 0;
             const scalar heating = nuI[celli]*sqr(gd[celli]);
             const scalar dHeating = heating*tStar/sqr(th[celli]);
-            const scalar Sp =
-              - muV*max(pI[celli], scalar(0))*gd[celli]/th[celli] - dHeating;
-            const scalar Su = heating + dHeating*th[celli];
+            // c: the implicit coefficient of heating and cooling; the
+            // source relaxation adds beta c (theta_k - theta)
+            const scalar c =
+                muV*max(pI[celli], scalar(0))*gd[celli]/th[celli] + dHeating;
+            const scalar Sp = -(1 + beta)*c;
+            const scalar Su = heating + dHeating*th[celli] + beta*c*th[celli];
             diag[celli] -= V[celli]*(Sp + 1.5*divPhi[celli]);
             source[celli] += V[celli]*Su;
         }
@@ -425,6 +459,10 @@ Foam::granularModel::granularModel
 
     if (law_->needsTheta())
     {
+        // A bad source relaxation factor stops the run before the first step
+        sourceRelaxationFactor(false);
+        sourceRelaxationFactor(true);
+
         // The initial shear rate (written with writeStrainRate); the theta
         // equation updates it
         correctGammaDot(fvc::grad(U_)());

@@ -43,6 +43,18 @@ Description
     (the number of cells at the floor is reported); theta above thetaMax is
     a runaway and stops the run before anything is written at that time.
 
+    The local source can be under-relaxed on its own, for a steady
+    iteration: with a factor alpha_s for thetaSource in fvSolution's
+    relaxationFactors equations (thetaSourceFinal in the final outer
+    corrector), beta (theta_k - theta) c with beta = 1/alpha_s - 1 is added
+    to the source, where c is its implicit coefficient (cooling and the
+    linearised heating) and theta_k the value before the solve.  Like a local
+    pseudo time step it damps theta where the source is stiff, in the shear
+    bands, and not where theta is only carried and conducted, which a
+    relaxation of the whole equation (the factor of theta) slows down too.
+    At convergence the term vanishes: it moves the path, not the steady
+    state (docs/performance.md).
+
     Every keyword of transportProperties and of the law's sub-dictionary is
     checked: a missing or non-positive parameter, wrong dimensions, or an
     unknown keyword (with the closest valid one named) stops the run with a
@@ -89,6 +101,20 @@ Usage
         eta0        [0 0 -1 0 0 0 0] 1;
         thetaStar   [0 2 -2 0 0 0 0] 10;
         nuMax       [0 2 -1 0 0 0 0] 1e4;
+    }
+    \endverbatim
+
+    system/fvSolution, a steady iteration (the silo's fvSolution.steady):
+    \verbatim
+    relaxationFactors
+    {
+        equations
+        {
+            theta               0.7;    // the whole equation
+            thetaFinal          0.7;
+            thetaSource         0.2;    // heating and cooling alone
+            thetaSourceFinal    0.2;
+        }
     }
     \endverbatim
 
@@ -186,6 +212,12 @@ class granularModel
 
         //- theta > 0 everywhere (cells and boundary faces), else FatalError
         void checkTheta() const;
+
+        //- The relaxation factor of theta's local source (fvSolution
+        //  relaxationFactors equations thetaSource, or thetaSourceFinal in
+        //  the final iteration), 1 without one; outside (0, 1] a
+        //  FatalIOError
+        scalar sourceRelaxationFactor(const bool finalIter) const;
 
         //- Solve the theta equation
         void solveThetaEqn();
