@@ -11,6 +11,7 @@ different way), which would hide what is compared here, the fixed point.
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -71,6 +72,20 @@ def test_steady_mode_reaches_the_transients_steady_state(transient, steady):
     assert "times the last change" in log, "the steady mode never extrapolated"
     fb = checks.force_balance(steady)
     assert abs(fb["residual"]) < 0.01, fb
+
+
+def test_steady_mode_writes_the_age_of_the_final_flow(steady):
+    """The age is solved every 5 iterations in the steady mode
+    (controlDict.steady), on the iteration that meets the steady criterion
+    too, before steadyState writes the fields: solved once more after the
+    write (runTimeControl's last pass), it starts from a residual at its
+    solver's tolerance."""
+    log = (steady / "log.granularPimpleFoam").read_text()
+    assert log.count("Solving for age") < 0.3 * log.count("\nTime = ")
+    after = log.split("steady state reached", 1)[1]
+    line = next(l for l in after.splitlines() if "Solving for age" in l)
+    initial = float(re.search(r"Initial residual = ([^,]+),", line).group(1))
+    assert initial < 1e-9, line
 
 
 def test_steady_mode_on_two_ranks(transient, tmp_path):
