@@ -53,7 +53,10 @@ Description
     bands, and not where theta is only carried and conducted, which a
     relaxation of the whole equation (the factor of theta) slows down too.
     At convergence the term vanishes: it moves the path, not the steady
-    state (docs/performance.md).
+    state (docs/performance.md).  As for any equation, a `default` entry
+    or a regular expression of relaxationFactors equations that matches
+    thetaSource applies to it too; in a transient with few outer
+    correctors the relaxation, like any, changes the time history.
 
     Every keyword of transportProperties and of the law's sub-dictionary is
     checked: a missing or non-positive parameter, wrong dimensions, or an
