@@ -1,5 +1,5 @@
 # granularFoam: dense granular flow on OpenFOAM. SPDX-License-Identifier: GPL-3.0-or-later
-"""Performance benchmark of granularPimpleFoam on the silo tutorial (issue 8).
+"""Performance benchmark of granularPimpleFoam on the silo tutorial.
 
 One run measures, on one mesh (default: standard):
 
@@ -35,10 +35,15 @@ One run measures, on one mesh (default: standard):
    round's.
 4. Cost scaling over coarse, standard and fine: seconds per step (a short
    run from rest), per cell, and the time to steady.
+5. ``steady_mode_speedup_fine``: the tutorial's method (its Allrun) over the
+   steady mode (Allrun -steady), wall time from rest to the same steady
+   criterion, 1 rank, on ``--steady-mode-mesh`` (default fine; also on
+   ``--mesh``), with the two steady profiles compared, the iterations, the
+   cost per cell and iteration and the peak resident memory.
 
 It prints progress (part, run, simulated time), a table, writes
 ``WORKDIR/benchmark.json`` (atomically, after each part) and ends with the line
-``overhead_ratio X speedup_to_steady Y parallel_speedup_2 Z``.
+``overhead_ratio X speedup_to_steady Y parallel_speedup_2 Z steady_mode_speedup_fine W``.
 docs/performance.md describes every number.  Command line: ``scripts/benchmark``
 or ``python benchmarks/benchmark.py``; ``--help`` lists the options.
 """
@@ -977,7 +982,7 @@ class Benchmark:
         self.workdir = Path(settings.workdir)
         self.runs: dict[str, RunRecord] = {}
         self.result: dict[str, Any] = {
-            "benchmark": "granularFoam issue 8", "mesh": settings.mesh,
+            "benchmark": "granularFoam silo", "mesh": settings.mesh,
             "quick": settings.quick,
             "settings": {k: v for k, v in asdict(settings).items()},
             "machine": machine_info(),
@@ -1152,7 +1157,7 @@ class Benchmark:
 
     def steadymode(self) -> dict[str, Any]:
         """Part 5: the steady mode against the tutorial's method, both from
-        rest to granularWallStress's criterion, 1 rank, on steady_mode_mesh
+        rest to granularSteadyState's criterion, 1 rank, on steady_mode_mesh
         (the value: W) and on the main mesh."""
         meshes = tuple(dict.fromkeys((self.s.steady_mode_mesh, self.s.mesh)))
         self.r.say("[steady_mode_speedup] " + ", ".join(meshes))

@@ -1,5 +1,5 @@
 # granularFoam: dense granular flow on OpenFOAM. SPDX-License-Identifier: GPL-3.0-or-later
-"""Reliability (issue 9): bad input stops before the first time step with an
+"""Reliability: bad input stops before the first time step with an
 error naming the keyword and the file and a non-zero exit; a non-finite field
 stops the run without writing that time; a run stopped at a write time, or
 killed with SIGKILL, restarts with ``startFrom latestTime`` and ends as the

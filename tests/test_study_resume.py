@@ -1,5 +1,5 @@
 # granularFoam: dense granular flow on OpenFOAM. SPDX-License-Identifier: GPL-3.0-or-later
-"""The sweep runner killed mid-sweep (issue 9): granularfoam-study on a tiny
+"""The sweep runner killed mid-sweep: granularfoam-study on a tiny
 study (2 cases of the coarse silo cut to 3 s) is SIGKILLed, with its solver,
 while the second case runs.  The rerun keeps the finished case as it is,
 resumes the other from its last complete write, and ends with the results of
