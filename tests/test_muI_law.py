@@ -120,7 +120,7 @@ def test_relaxed_nu_converges_to_the_law(tmp_path):
     ({"alpha": 2.0}, "Keyword alpha (2) must be below 2"),
     ({"alpha": 0}, "Keyword alpha must be > 0"),
     ({"IN": 0.02}, "Keyword IN needs alpha"),
-    ({"nuRelax": 1.5}, "Keyword nuRelax (1.5) must be in (0, 1]"),
+    ({"nuRelax": 1.5}, "Keyword nuRelax must be in (0, 1], not 1.5"),
     ({"nuRelax": 0}, "Keyword nuRelax must be > 0"),
 ])
 def test_bad_regularisation_or_relaxation_is_fatal(tmp_path, coeffs, message):

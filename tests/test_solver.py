@@ -209,8 +209,8 @@ def test_bad_theta_source_relaxation_is_fatal(tmp_path, factor):
         fv["relaxationFactors"] = {"equations": {"thetaSource": factor}}
     proc = foam("granularPimpleFoam", case, check=False)
     _fails_before_first_step(
-        proc, f"The relaxation factor of thetaSource (relaxationFactors equations)"
-        f" must be in (0, 1], not {factor}", "system/fvSolution")
+        proc, f"Keyword thetaSource must be in (0, 1], not {factor}",
+        "system/fvSolution")
 
 
 def test_serial_equals_parallel(tmp_path):

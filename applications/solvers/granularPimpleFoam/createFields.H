@@ -91,14 +91,10 @@ const scalar fluxRelaxationFactor =
     pimple.dict().lookupOrDefault<scalar>("fluxRelaxationFactor", 0);
 if (pimple.dict().found("fluxRelaxationFactor"))
 {
-    if (!(fluxRelaxationFactor > 0 && fluxRelaxationFactor <= 1))
-    {
-        FatalIOErrorInFunction(pimple.dict())
-            << "Keyword fluxRelaxationFactor must be in (0, 1], not "
-            << fluxRelaxationFactor << nl
-            << "    in dictionary " << pimple.dict().name()
-            << exit(FatalIOError);
-    }
+    granular::checkFraction
+    (
+        "fluxRelaxationFactor", fluxRelaxationFactor, pimple.dict()
+    );
     if (relaxationIndependentFlux)
     {
         FatalIOErrorInFunction(pimple.dict())

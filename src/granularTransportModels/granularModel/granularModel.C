@@ -181,15 +181,13 @@ Foam::scalar Foam::granularModel::sourceRelaxationFactor
         return 1;
     }
     const scalar factor = mesh.equationRelaxationFactor(name);
-    if (!(factor > 0 && factor <= 1))
-    {
-        const dictionary& relaxDict =
-            mesh.solutionDict().subDict("relaxationFactors");
-        FatalIOErrorInFunction(relaxDict)
-            << "The relaxation factor of " << name << " (relaxationFactors"
-            << " equations) must be in (0, 1], not " << factor << nl
-            << "    in file system/fvSolution" << exit(FatalIOError);
-    }
+    granular::checkFraction
+    (
+        name,
+        factor,
+        mesh.solutionDict().subDict("relaxationFactors")
+           .optionalSubDict("equations")
+    );
     return factor;
 }
 

@@ -6,7 +6,8 @@ Description
     Reading checked model parameters: a dimensioned, strictly positive
     dictionary entry.  A missing entry, a non-number, wrong dimensions or a
     value that is not > 0 (zero, negative, NaN) stops with a FatalIOError
-    that names the keyword and the dictionary's file.  checkKeywords stops
+    that names the keyword and the dictionary's file; checkFraction does the
+    same for a factor outside (0, 1].  checkKeywords stops
     at a keyword that is not among the valid ones, naming it and the closest
     valid keyword.
 
@@ -114,6 +115,25 @@ inline dimensionedScalar readPositiveOrDefault
     }
     return dimensionedScalar(name, dims, deflt);
 }
+
+//- Stop with a FatalIOError, naming the keyword and the dictionary's file,
+//  unless 0 < value <= 1 (a relaxation factor)
+inline void checkFraction
+(
+    const word& name,
+    const scalar value,
+    const dictionary& dict
+)
+{
+    if (!(value > 0 && value <= 1))
+    {
+        FatalIOErrorInFunction(dict)
+            << "Keyword " << name << " must be in (0, 1], not " << value
+            << nl << "    in dictionary " << dict.name() << nl
+            << exit(FatalIOError);
+    }
+}
+
 
 //- The number of single-character edits that turn a into b (Levenshtein)
 inline label editDistance(const std::string& a, const std::string& b)

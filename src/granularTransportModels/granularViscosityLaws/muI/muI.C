@@ -108,13 +108,7 @@ void Foam::granularViscosityLaws::muI::read(const dictionary& coeffs)
     (
         "nuRelax", dimless, scalar(1), coeffs
     ).value();
-    if (nuRelax_ > 1)
-    {
-        FatalIOErrorInFunction(coeffs)
-            << "Keyword nuRelax (" << nuRelax_ << ") must be in (0, 1]"
-            << nl << "    in dictionary " << coeffs.name() << nl
-            << exit(FatalIOError);
-    }
+    granular::checkFraction("nuRelax", nuRelax_, coeffs);
 
     // Barker & Gray's branch: selected by alpha; I_N defaults to I_1^N, the
     // lower end of the well-posed range of Jop's curve
