@@ -6,11 +6,12 @@ rheology) on the coarse mesh, from rest to a steady discharge, serial and on
 Checks what cannot be tuned: the run ends by the steady criterion; the
 weight of the material equals the vertical forces on walls + outlet + top;
 outflow equals inflow; no theta is read or written; no cell is at pMin at
-the steady state; serial equals parallel.
+the steady state; serial equals parallel; granularfoam-check reads the case.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -99,6 +100,19 @@ def test_serial_equals_parallel(serial, parallel):
     assert np.allclose(a.z, b.z)
     assert np.abs(a.sigma_n - b.sigma_n).max() / np.abs(a.sigma_n).max() < 1e-3
     assert _caps(parallel)[1] == 0
+
+
+def test_granularfoam_check_on_a_case_without_theta(serial, tmp_path):
+    """granularfoam-check on the mu(I) silo: its five checks pass (exit 0),
+    and its bounds are the mu(I) law's caps, the solver's own count (the
+    exponential law's thetaMin is not looked for)."""
+    out = tmp_path / "check.json"
+    assert checks.main([str(serial), "--json", str(out), "--quiet"]) == 0
+    doc = json.loads(out.read_text())
+    assert all(c["passed"] for c in doc["checks"]) and len(doc["checks"]) == 5
+    n_max, n_min, n = _caps(serial)
+    bounds = doc["bounds"]
+    assert (bounds["at_nuMax"], bounds["at_pMin"], bounds["cells"]) == (n_max, n_min, n)
 
 
 def test_compare_and_caps_report(serial, tmp_path):

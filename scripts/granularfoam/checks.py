@@ -6,7 +6,8 @@
   the walls, the outlet and the top, from OpenFOAM's own ``forces`` function
   object (pressure + viscous), and the walls' share also from granularWallStress;
 - mass balance: the volume flux out of the outlet against the flux in at the top;
-- bounds: the fraction of bin and hopper cells at thetaMin and at nuMax;
+- bounds: the fraction of bin and hopper cells at thetaMin and at nuMax (for
+  the mu(I) law: the cells and wall faces at its caps, nuMax and pMin);
 - shape: Janssen-like saturation in the bin, the maximum near the transition,
   decay toward the outlet;
 - the bin's stress ratio sigma_rr/sigma_zz in the bulk (the paper: 1).
@@ -36,7 +37,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from foamlib import FoamCase, FoamFile
 
-from .case import case_density, case_geometry, case_gravity
+from .case import case_density, case_geometry, case_gravity, resolve_parameter
+from .flowfield import read_flow_field
 from .foam import EnvironmentMissing, read_log, require
 from .results import TOP_CORNER, read_history, read_wall_profile
 
@@ -157,7 +159,6 @@ def bounds_report(case: str | Path, time: str | None = None) -> dict[str, Any]:
     case = Path(case)
     c = FoamCase(case)
     time = time or str(c[-1].name)
-    from .case import resolve_parameter
     with FoamFile(case / "constant" / "transportProperties") as tp:
         theta_min = float(resolve_parameter(case, tp["thetaMin"].value))
         nu_max = float(resolve_parameter(case, tp["exponentialCoeffs"]["nuMax"].value))
@@ -174,6 +175,47 @@ def bounds_report(case: str | Path, time: str | None = None) -> dict[str, Any]:
             "theta_range": [float(theta[m].min()), float(theta[m].max())],
             "nu_range": [float(nu[m].min()), float(nu[m].max())],
         }
+    return out
+
+
+def mu_i_caps(case: str | Path, time: str | None = None) -> dict[str, Any]:
+    """Where a mu(I) case is at its caps at a time (default: latest): the
+    cells at nuMax and with p < pMin, as counts and fractions of the bin's
+    and the hopper's cells, the radii r/R of the bin's capped cells, and
+    the wall faces at nuMax (their nu is the adjacent cell's)."""
+    case = Path(case)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        if tp["viscosityLaw"] != "muI":
+            raise ValueError(f"{case}: viscosityLaw is {tp['viscosityLaw']}, not muI")
+        coeffs = tp["muICoeffs"]
+        nu_max = float(resolve_parameter(case, getattr(coeffs["nuMax"], "value",
+                                                        coeffs["nuMax"])))
+        p_min = float(resolve_parameter(case, getattr(coeffs["pMin"], "value", coeffs["pMin"])))
+    field = read_flow_field(case, None if time is None else float(time))
+    t = FoamCase(case)[f"{field.time:g}"]
+    if field.nu is None:
+        raise ValueError(f"{case}: no nu written at t = {field.time:g} (writeNu true)")
+    p = np.asarray(t["p"].internal_field, dtype=float)
+    at_max = field.nu >= nu_max * (1 - 1e-9)
+    at_min = p < p_min
+    geo = case_geometry(case)
+    out: dict[str, Any] = {"time": f"{field.time:g}", "nuMax": nu_max, "pMin": p_min,
+                           "cells": int(at_max.size), "at_nuMax": int(at_max.sum()),
+                           "at_pMin": int(at_min.sum())}
+    for zone, m in (("bin", field.z > geo.hopper_height), ("hopper", field.z <= geo.hopper_height)):
+        out[zone] = {"cells": int(m.sum()),
+                     "at_nuMax": int((at_max & m).sum()),
+                     "at_nuMax_fraction": float((at_max & m).sum() / max(m.sum(), 1)),
+                     "at_pMin": int((at_min & m).sum())}
+    in_bin = at_max & (field.z > geo.hopper_height)
+    if in_bin.any():
+        out["bin"]["at_nuMax_r_over_R"] = [float(field.r[in_bin].min() / geo.bin_radius),
+                                           float(field.r[in_bin].max() / geo.bin_radius)]
+    nu_b = t["nu"].boundary_field
+    for wall in ("binWall", "hopperWall"):
+        v = np.atleast_1d(np.asarray(nu_b[wall]["value"], dtype=float))
+        out[wall] = {"faces_at_nuMax": int((v >= nu_max * (1 - 1e-9)).sum()),
+                     "nu_range": [float(v.min()), float(v.max())]}
     return out
 
 
@@ -356,9 +398,11 @@ def check_silo(case: str | Path, log: str = SOLVER_LOG) -> dict[str, Any]:
     """All the checks of a finished silo run (the figures; :func:`verdicts`
     says which pass).  One that cannot be computed holds {'error': why}."""
     case = Path(case)
+    with FoamFile(case / "constant" / "transportProperties") as tp:
+        law = tp.get("viscosityLaw", "exponential")
     items = {"force_balance": force_balance, "mass_balance": mass_balance,
-             "bounds": bounds_report, "shape": profile_shape,
-             "stress_ratio": stress_ratio}
+             "bounds": mu_i_caps if law == "muI" else bounds_report,
+             "shape": profile_shape, "stress_ratio": stress_ratio}
     out: dict[str, Any] = {"steady_time": steady_time(case, log)}
     for name, fn in items.items():
         try:

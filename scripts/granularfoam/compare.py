@@ -17,9 +17,10 @@ One figure in the style of Artoni et al. (2009), from the case folders:
 writes the figure and prints the numbers (also written as JSON with
 ``--json``).  :func:`compare_cases` is the same from Python.
 
-:func:`mu_i_caps` reports where the caps of the mu(I) law (nuMax, pMin;
-muI.H) are active in a case: the cells of bin and hopper, and the wall
-faces, whose nu is the adjacent cell's (the wall stresses are read there).
+:func:`granularfoam.checks.mu_i_caps` reports where the caps of the mu(I)
+law (nuMax, pMin; muI.H) are active in a case: the cells of bin and
+hopper, and the wall faces, whose nu is the adjacent cell's (the wall
+stresses are read there); ``--caps`` prints it for each case.
 """
 
 from __future__ import annotations
@@ -37,7 +38,8 @@ from matplotlib.figure import Figure
 from foamlib import FoamCase, FoamFile
 
 from .analysis import VelocityProfile, fit_profile, measured_wall_friction, mid_bin_velocity
-from .case import case_density, case_geometry, case_gravity, resolve_parameter
+from .case import case_density, case_geometry, case_gravity
+from .checks import mu_i_caps
 from .flowfield import read_flow_field
 from .fits import SiloFit
 from .geometry import SiloGeometry
@@ -183,47 +185,6 @@ def compare_cases(cases: Sequence[str | Path], labels: Sequence[str] | None = No
     results = [read_case(c, labels[i] if labels else None) for i, c in enumerate(cases)]
     plot_comparison(results, output, title)
     return [r.summary() for r in results]
-
-
-def mu_i_caps(case: str | Path, time: str | None = None) -> dict[str, Any]:
-    """Where a mu(I) case is at its caps at a time (default: latest): the
-    cells at nuMax and with p < pMin, as counts and fractions of the bin's
-    and the hopper's cells, the radii r/R of the bin's capped cells, and
-    the wall faces at nuMax (their nu is the adjacent cell's)."""
-    case = Path(case)
-    with FoamFile(case / "constant" / "transportProperties") as tp:
-        if tp["viscosityLaw"] != "muI":
-            raise ValueError(f"{case}: viscosityLaw is {tp['viscosityLaw']}, not muI")
-        coeffs = tp["muICoeffs"]
-        nu_max = float(resolve_parameter(case, getattr(coeffs["nuMax"], "value",
-                                                        coeffs["nuMax"])))
-        p_min = float(resolve_parameter(case, getattr(coeffs["pMin"], "value", coeffs["pMin"])))
-    field = read_flow_field(case, None if time is None else float(time))
-    t = FoamCase(case)[f"{field.time:g}"]
-    if field.nu is None:
-        raise ValueError(f"{case}: no nu written at t = {field.time:g} (writeNu true)")
-    p = np.asarray(t["p"].internal_field, dtype=float)
-    at_max = field.nu >= nu_max * (1 - 1e-9)
-    at_min = p < p_min
-    geo = case_geometry(case)
-    out: dict[str, Any] = {"time": f"{field.time:g}", "nuMax": nu_max, "pMin": p_min,
-                           "cells": int(at_max.size), "at_nuMax": int(at_max.sum()),
-                           "at_pMin": int(at_min.sum())}
-    for zone, m in (("bin", field.z > geo.hopper_height), ("hopper", field.z <= geo.hopper_height)):
-        out[zone] = {"cells": int(m.sum()),
-                     "at_nuMax": int((at_max & m).sum()),
-                     "at_nuMax_fraction": float((at_max & m).sum() / max(m.sum(), 1)),
-                     "at_pMin": int((at_min & m).sum())}
-    in_bin = at_max & (field.z > geo.hopper_height)
-    if in_bin.any():
-        out["bin"]["at_nuMax_r_over_R"] = [float(field.r[in_bin].min() / geo.bin_radius),
-                                           float(field.r[in_bin].max() / geo.bin_radius)]
-    nu_b = t["nu"].boundary_field
-    for wall in ("binWall", "hopperWall"):
-        v = np.atleast_1d(np.asarray(nu_b[wall]["value"], dtype=float))
-        out[wall] = {"faces_at_nuMax": int((v >= nu_max * (1 - 1e-9)).sum()),
-                     "nu_range": [float(v.min()), float(v.max())]}
-    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
