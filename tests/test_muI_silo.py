@@ -6,19 +6,21 @@ rheology) on the coarse mesh, from rest to a steady discharge, serial and on
 Checks what cannot be tuned: the run ends by the steady criterion; the
 weight of the material equals the vertical forces on walls + outlet + top;
 outflow equals inflow; no theta is read or written; no cell is at pMin at
-the steady state; serial equals parallel; granularfoam-check reads the case.
+the steady state; serial equals parallel; the steady mode reaches the
+transient's state; granularfoam-check reads the case.
 """
 
 from __future__ import annotations
 
 import json
 import re
+import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import logged_force_balances, run_tutorial
+from conftest import REPO, foam, logged_force_balances, run_tutorial
 from granularfoam import checks
 from granularfoam.results import read_wall_profile
 
@@ -113,6 +115,25 @@ def test_granularfoam_check_on_a_case_without_theta(serial, tmp_path):
     n_max, n_min, n = _caps(serial)
     bounds = doc["bounds"]
     assert (bounds["at_nuMax"], bounds["at_pMin"], bounds["cells"]) == (n_max, n_min, n)
+
+
+def test_steady_mode_reaches_the_transients_state(serial, tmp_path):
+    """Allrun -steady (U 0.9 with the face flux of 0.7, the extrapolation):
+    steady by the criterion within 3000 iterations, with no cell at pMin,
+    and the transient's wall normal stress to 1.5e-3 of the peak (both stop
+    at tolerance 1e-3; measured 3.0e-4; with U and its flux at 0.7 it took
+    4765 iterations and ended 1.3e-3 away)."""
+    case = tmp_path / "siloMuI-steady"
+    shutil.copytree(REPO / "tutorials" / "granularPimpleFoam" / "siloMuI", case)
+    foam(["./Allclean"], case, log="log.Allclean")
+    foam(["./Allrun", "-steady"], case, log="log.Allrun", timeout=900)
+    ts, tt = checks.steady_time(case), checks.steady_time(serial)
+    assert ts is not None and ts < 3000, ts
+    assert _caps(case)[1] == 0
+    a = read_wall_profile(serial, f"{tt:g}")
+    b = read_wall_profile(case, f"{ts:g}")
+    assert np.array_equal(a.z, b.z)
+    assert np.abs(a.sigma_n - b.sigma_n).max() / np.abs(a.sigma_n).max() < 1.5e-3
 
 
 def test_compare_and_caps_report(serial, tmp_path):
