@@ -209,6 +209,7 @@ def test_negative_wall_stress_never_passes(case_dir):
      "forces: the function objects 1(forcesWalls) take patch top 0 times"),
     ({"forceBalance": 0.01, "forces": ["forcesWalls", "forcesTop", "forcesWalls"]},
      "take patch left 2 times"),
+    ({"extrapolte": True}, "Unknown keyword extrapolte (did you mean extrapolate?)"),
 ])
 def test_bad_settings_name_the_keyword_and_the_file(case_dir, change, message):
     case = _column(case_dir, "bad", **change)
@@ -240,3 +241,69 @@ def test_force_balance_needs_rho_inf_forces(case_dir):
     proc = foam("granularPimpleFoam", case, check=False)
     assert proc.returncode != 0
     assert "forces: function object forcesTop has rhoInf 1000, the others 1" in proc.stdout
+
+
+def _force_rows(case: Path, name: str) -> np.ndarray:
+    """The rows (time, total force x y z, ...) of a forces object's force.dat."""
+    (path,) = (case / "postProcessing" / name).glob("*/force.dat")
+    rows = [[float(v) for v in re.sub(r"[()]", " ", line).split()]
+            for line in path.read_text().splitlines() if line.strip() and line[0] != "#"]
+    return np.array(rows)
+
+
+def test_forces_with_execute_control_none_run_at_the_checks(case_dir):
+    """forcesTop with executeControl none: the condition executes it at each
+    check, so that its force is that of the check's time step (the top
+    pressure, and so the top force, changes at every step) and force.dat has
+    a line per check (and none between: its writeControl is writeTime).
+    The run ends where the one with forcesTop executed every time step
+    ends, with the same balances."""
+    on_check = _column(case_dir, "onCheck", forceBalance=1e-3, interval=3, after=2)
+    out_check = _run(on_check)
+    _, t_check_ref = _checks_and_end(out_check)
+    ref = _force_rows(on_check, "forcesTop")          # a line per time step
+    with FoamFile(on_check / "system" / "controlDict") as cd:
+        cd["functions", "forcesTop", "executeControl"] = "none"
+        # (its write, by default every time step, executes it too)
+        cd["functions", "forcesTop", "writeControl"] = "writeTime"
+    shutil.rmtree(on_check / "postProcessing")
+    out = _run(on_check)
+    _, t_check = _checks_and_end(out)
+    assert t_check == t_check_ref
+    assert logged_force_balances(out) == logged_force_balances(out_check)
+    top = _force_rows(on_check, "forcesTop")
+    checks = [float(m) for m in re.findall(r"^Time = (\S+)$(?:(?!^Time = ).)*? steady check: ",
+                                           out, flags=re.S | re.M)]
+    # one line per check, at its time (the stock forces object writes the
+    # last time twice, at the write and at the end of the run)
+    assert len(checks) >= 3
+    np.testing.assert_allclose(np.unique(top[:, 0]), checks)
+    at = {row[0]: row for row in ref}
+    for row in top:
+        np.testing.assert_allclose(row[1:4], at[row[0]][1:4], rtol=1e-12, atol=1e-12)
+    assert abs(top[0, 3] - top[-1, 3]) > 1e-3 * abs(top[-1, 3])   # it did change
+
+
+@pytest.mark.parametrize("name, control, message", [
+    ("forcesTop", {"executeControl": "writeTime"},
+     "forces: function object forcesTop has executeControl writeTime (executeInterval 1)"),
+    ("forcesWalls", {"executeInterval": 5},
+     "forces: function object forcesWalls has executeControl timeStep (executeInterval 5)"),
+    ("wallStress", {"executeControl": "none"},
+     "wallStress: function object wallStress has executeControl none"),
+])
+def test_function_objects_not_executed_every_step_are_refused(case_dir, name, control,
+                                                              message):
+    """A forces or granularWallStress object executed less often than every
+    time step would give the checks stale results: refused before the first
+    step, naming the object and the file."""
+    case = _column(case_dir, "stale", forceBalance=0.01)
+    with FoamFile(case / "system" / "controlDict") as cd:
+        for key, value in control.items():
+            cd["functions", name, key] = value
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout and message in proc.stdout, \
+        proc.stdout[-1500:]
+    assert "system/controlDict.functions.steadyState.conditions.steady" in proc.stdout
+    assert "Time = 1\n" not in proc.stdout

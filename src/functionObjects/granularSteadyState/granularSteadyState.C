@@ -4,6 +4,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "granularSteadyState.H"
+#include "granularParameters.H"
 #include "fvMesh.H"
 #include "volFields.H"
 #include "surfaceFields.H"
@@ -12,6 +13,8 @@
 #include "wedgeFvPatch.H"
 #include "wallPolyPatch.H"
 #include "Time.H"
+#include "functionObjectList.H"
+#include "timeControlFunctionObject.H"
 #include "OStringStream.H"
 #include "addToRunTimeSelectionTable.H"
 
@@ -85,16 +88,62 @@ Foam::functionObjects::runTimeControls::granularSteadyState::functionDict
 }
 
 
+bool Foam::functionObjects::runTimeControls::granularSteadyState::
+executedAtChecks
+(
+    const word& name,
+    const dictionary& foDict,
+    const word& keyword,
+    const bool onCheck
+) const
+{
+    const word control
+    (
+        foDict.lookupOrDefault<word>("executeControl", "timeStep")
+    );
+    const label interval
+    (
+        foDict.lookupOrDefault<label>("executeInterval", 1)
+    );
+
+    if (onCheck && control == "none")
+    {
+        return true;
+    }
+    if (control != "timeStep" || interval > 1)
+    {
+        FatalIOErrorInFunction(dict_)
+            << keyword << ": function object " << name << " has executeControl "
+            << control << " (executeInterval " << interval << "): this"
+            << " condition needs its results of every check; give"
+            << " executeControl timeStep with executeInterval 1 (the"
+            << " default)";
+        if (onCheck)
+        {
+            FatalIOError
+                << ", or none (executed by this condition at its checks)";
+        }
+        FatalIOError<< exit(FatalIOError);
+    }
+    return false;
+}
+
+
 void Foam::functionObjects::runTimeControls::granularSteadyState::readForces()
 {
     const polyBoundaryMesh& pbm = mesh_.boundaryMesh();
 
     labelList count(pbm.size(), Zero);
     forcesRho_ = -1;
+    forcesOnCheck_.clear();
 
     for (const word& forcesName : forcesNames_)
     {
         const dictionary& fDict = functionDict(forcesName, "forces", "forces");
+        if (executedAtChecks(forcesName, fDict, "forces", true))
+        {
+            forcesOnCheck_.append(forcesName);
+        }
 
         // Kinematic forces times rhoInf (rho rhoInf; the incompressible way)
         const word rhoName(fDict.lookupOrDefault<word>("rho", "rho"));
@@ -194,11 +243,49 @@ Foam::functionObjects::runTimeControls::granularSteadyState::readGravity() const
 }
 
 
+void Foam::functionObjects::runTimeControls::granularSteadyState::
+executeForces() const
+{
+    if (forcesOnCheck_.empty())
+    {
+        return;
+    }
+    // The time's function object list holds each object, or a timeControl
+    // around it when the object's dictionary has execute or write controls
+    functionObjectList& functions =
+        const_cast<Time&>(mesh_.time()).functionObjects();
+    for (const word& forcesName : forcesOnCheck_)
+    {
+        const label id = functions.findObjectID(forcesName);
+        if (id < 0)
+        {
+            FatalIOErrorInFunction(dict_)
+                << "forces: function object " << forcesName << " is not in"
+                << " the run's function objects" << exit(FatalIOError);
+        }
+        functionObject& fo = functions[id];
+        if (isA<functionObjects::timeControl>(fo))
+        {
+            const_cast<functionObject&>
+            (
+                refCast<functionObjects::timeControl>(fo).filter()
+            ).execute();
+        }
+        else
+        {
+            fo.execute();
+        }
+    }
+}
+
+
 Foam::scalar
 Foam::functionObjects::runTimeControls::granularSteadyState::forceBalance()
 const
 {
-    // The forces function objects' results of this time step
+    // The forces function objects' results of this time step (those with
+    // executeControl none executed now)
+    executeForces();
     vector F(Zero);
     for (const word& forcesName : forcesNames_)
     {
@@ -304,6 +391,18 @@ Foam::functionObjects::runTimeControls::granularSteadyState::granularSteadyState
     settle_(0),
     lastCheck_()
 {
+    // Every keyword known: a misspelt optional one (extrapolate, failAtEnd)
+    // would fall back to its default without a word
+    granular::checkKeywords
+    (
+        dict,
+        {
+            "type", "active", "groupID", "log", "wallStress", "tolerance",
+            "interval", "after", "extrapolate", "forces", "forceBalance",
+            "negativeStressTolerance", "failAtEnd", "U", "phi"
+        }
+    );
+
     if (!(tolerance_ > 0))
     {
         FatalIOErrorInFunction(dict)
@@ -333,6 +432,7 @@ Foam::functionObjects::runTimeControls::granularSteadyState::granularSteadyState
     // The sampled walls and the name of their normal stress field
     const dictionary& wsDict =
         functionDict(wallStressName_, "granularWallStress", "wallStress");
+    executedAtChecks(wallStressName_, wsDict, "wallStress", false);
     sigmaNName_ =
         wsDict.lookupOrDefault<word>("normalStressName", "wallNormalStress");
 

@@ -76,7 +76,12 @@ Description
 
     The condition takes the forces and sigma_n of the current time step:
     the granularWallStress and forces function objects must come before
-    the runTimeControl in \c functions (checked).  The reference profile is
+    the runTimeControl in \c functions and execute in every time step
+    (executeControl timeStep, executeInterval 1: the default; checked).  A
+    forces object may instead have executeControl none: the condition then
+    executes it at each of its checks, and its postProcessing/ file has a
+    line per check instead of per time step (a steady iteration, where the
+    forces of every iteration cost 6% of the run, uses this).  The reference profile is
     kept in memory: after a restart the first check is one interval after
     the restart time.
 
@@ -148,9 +153,10 @@ Usage
     \endtable
 
     Bad settings (a non-positive tolerance or interval, a function object
-    that is missing, of another type, listed after the runTimeControl, or
-    forces that do not take every boundary patch once) stop with an error
-    naming the keyword and the file.
+    that is missing, of another type, listed after the runTimeControl or
+    not executed in every time step, or forces that do not take every
+    boundary patch once) stop with an error naming the keyword and the
+    file.
 
 See also
     Foam::functionObjects::runTimeControls::runTimeControl
@@ -229,6 +235,10 @@ class granularSteadyState
         //- Patches the forces function objects take
         labelList forcesPatchIDs_;
 
+        //- The forces function objects with executeControl none, which
+        //  this condition executes at its checks
+        wordList forcesOnCheck_;
+
         //- Tolerance on the force balance (0: not checked)
         scalar forceBalance_;
 
@@ -287,8 +297,23 @@ class granularSteadyState
             const word& keyword
         ) const;
 
+        //- Check that function object name (dictionary foDict) has its
+        //  results of every time step: executeControl timeStep with
+        //  executeInterval 1 (the default); with onCheck also none (then
+        //  this condition executes it at its checks: true)
+        bool executedAtChecks
+        (
+            const word& name,
+            const dictionary& foDict,
+            const word& keyword,
+            const bool onCheck
+        ) const;
+
         //- Read the forces function objects (forcesNames_)
         void readForces();
+
+        //- Execute the forces function objects with executeControl none
+        void executeForces() const;
 
         //- Gravity: the registered g, else constant/g
         vector readGravity() const;
