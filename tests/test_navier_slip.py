@@ -214,6 +214,25 @@ def test_negative_slip_length_is_fatal(case_dir):
     assert "slipLength" in proc.stdout
 
 
+@pytest.mark.parametrize("entry, message", [
+    ("frm fullStrain;", "Unknown keyword frm (did you mean form?)"),
+    ("slipLenght 0.01;", "Unknown keyword slipLenght (did you mean slipLength?)"),
+])
+def test_misspelt_keyword_is_fatal(case_dir, entry, message):
+    """A misspelt optional keyword of the condition would be ignored (form's
+    default used): an error naming it, the closest keyword and the file."""
+    case = copy_case("bc_channel", case_dir)
+    U = case / "0" / "U"
+    text = U.read_text()
+    assert text.count("slipLength      0.05;") == 1
+    U.write_text(text.replace("slipLength      0.05;", f"slipLength      0.05;\n        {entry}"))
+    foam("blockMesh", case)
+    proc = foam("simpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout and message in proc.stdout, proc.stdout[-1500:]
+    assert "0/U" in proc.stdout
+
+
 # --------------------------------------------------------------------------
 # Wedge pipe, rotated 3-D channel, full-strain form
 # --------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "navierSlipFvPatchVectorField.H"
+#include "granularParameters.H"
 #include "addToRunTimeSelectionTable.H"
 #include "volFields.H"
 #include "fvcGrad.H"
@@ -120,6 +121,36 @@ Foam::navierSlipFvPatchVectorField::navierSlipFvPatchVectorField
     )
 {
     this->patchType() = dict.lookupOrDefault<word>("patchType", word::null);
+
+    // Every keyword known, when slipLength is a value, a table or
+    // uniform/nonuniform (the entries of other PatchFunction1 types are not
+    // known here): a misspelt form would fall back to its default
+    const entry* lambdaEntry = dict.findEntry("slipLength", keyType::LITERAL);
+    if (lambdaEntry && lambdaEntry->isStream())
+    {
+        ITstream& is = lambdaEntry->stream();
+        const token first(is);
+        is.rewind();
+        if
+        (
+            first.isNumber()
+         || (
+                first.isWord()
+             && wordList({"constant", "uniform", "nonuniform", "table"})
+               .found(first.wordToken())
+            )
+        )
+        {
+            granular::checkKeywords
+            (
+                dict,
+                {
+                    "type", "patchType", "slipLength", "slipLengthCoeffs",
+                    "form", "value"
+                }
+            );
+        }
+    }
 
     const scalarField lambda
     (
