@@ -104,6 +104,57 @@ def test_top_pointing_up_is_refused(case):
     _refused(case, "0/U: boundaryField.top", "Utop in", "the top must be an inflow")
 
 
+def test_top_inflow_not_matching_the_outlet_is_refused(case):
+    """Utop twice the outlet's flux: the fixed top pressure would force the
+    difference through, a "steady" run with stresses many times the weight."""
+    with FoamFile(case / "caseParameters") as f:
+        f["Utop"] = [0.0, 0.0, -0.00625]
+    _refused(case, "0/U: boundaryField.top", "the top's inflow is 2 times the outlet's "
+             "outflow", "give Utop = Uoutlet A_outlet/A_top, on this mesh (0 0 -0.003125)")
+
+
+@pytest.mark.parametrize("outlet, words", [
+    ("noSlip", ("0/U: boundaryField.outlet", "type noSlip prescribes no discharge")),
+    ("zeroGradient", ("type zeroGradient prescribes no discharge",)),
+    (None, ("0/U: boundaryField.outlet", "lets nothing out of the silo",
+            "Uoutlet in", "vout > 0")),
+])
+def test_outlet_that_lets_nothing_out_is_refused(case, outlet, words):
+    """An outlet whose condition is not a discharge velocity, or whose
+    velocity is zero (Uoutlet (0 0 0), with the top's zero too)."""
+    if outlet is None:
+        with FoamFile(case / "caseParameters") as f:
+            f["Uoutlet"] = [0.0, 0.0, 0.0]
+            f["Utop"] = [0.0, 0.0, 0.0]
+    else:
+        with FoamFile(case / "0" / "U") as f:
+            f["boundaryField", "outlet"] = {"type": outlet}
+    _refused(case, *words)
+
+
+def test_the_mesh_top_inflow_carries_the_outlet_flux(tmp_path):
+    """The 3-D silo's top inflow from its meshed patches' areas: with the
+    disc ratio (r_outlet/R_bin)^2 on its tetrahedral meshes the top would
+    let in more than the outlet lets out (0.7% at cell size 0.1 m, 3.7% at
+    the tutorial's 0.05 m), which the check refuses; the mesher writes Utop
+    so that the two fluxes are equal."""
+    from granularfoam.case import write_mesh_top_inflow
+    from granularfoam.preflight import check_discharge
+    from granularfoam.silo3d import Silo3D, make_silo3d_mesh
+    case = tmp_path / "silo3D"
+    shutil.copytree(REPO / "tutorials" / "granularPimpleFoam" / "silo3D", case)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        make_silo3d_mesh(case, Silo3D(size=0.1), check=False)
+    d = check_discharge(case)
+    assert d["inflow"] == pytest.approx(d["outflow"], rel=1e-12)
+    with FoamFile(case / "caseParameters") as f:
+        f["Utop"] = [0.0, 0.0, -0.05 * 0.25**2]          # (r_outlet/R_bin)^2
+    with pytest.raises(PreflightError, match=r"the top's inflow is 1\.00[5-9]\d* times"):
+        check_discharge(case)
+    assert write_mesh_top_inflow(case)[2] > -0.05 * 0.25**2
+
+
 def test_misspelt_case_parameter_is_refused(case):
     text = (case / "caseParameters").read_text()
     (case / "caseParameters").write_text(text + "\nkPrim 5;\n")
@@ -311,6 +362,22 @@ def test_own_silo_passes_the_checks(own_silo, tmp_path):
                            capture_output=True, text=True)
     assert other.returncode == 2 and "no solver log" in other.stderr
     assert "Traceback" not in other.stderr
+
+
+def test_check_fails_when_nothing_leaves_the_outlet(own_silo, tmp_path):
+    """A run whose outlet let nothing out (its fluxOutlet and fluxTop rows
+    set to 0, as a no-flow outlet gives) fails the discharge check."""
+    case = tmp_path / "noflow"
+    shutil.copytree(own_silo, case, symlinks=True)
+    for name in ("fluxOutlet", "fluxTop"):
+        for path in (case / "postProcessing" / name).glob("*/surfaceFieldValue.dat"):
+            lines = path.read_text().splitlines()
+            path.write_text("\n".join(l if l.startswith("#") or not l.strip() else
+                                      l.split()[0] + "\t0" for l in lines) + "\n")
+    proc = subprocess.run(["granularfoam-check", str(case), "--quiet"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    assert "FAILED: discharge: nothing leaves the outlet (0 m3/s" in proc.stderr
 
 
 @pytest.mark.parametrize("damage,failed", [

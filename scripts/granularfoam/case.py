@@ -289,6 +289,28 @@ def write_top_inflow(case: str | Path, geometry: SiloGeometry, vout: float) -> N
         f["Utop"] = [0.0, 0.0, -vout * ratio if vout else 0.0]
 
 
+def write_mesh_top_inflow(case: str | Path) -> list[float] | None:
+    """Write caseParameters' Utop = Uoutlet A_outlet/A_top with the areas of
+    the case's meshed outlet and top patches, so that the top's inflow
+    carries the outlet's volume flux on the mesh itself: a 3-D mesh's
+    polygonal circles are not in the ratio (r_outlet/R_bin)^2 of
+    :func:`write_top_inflow` (the 3-D silo's coarse outlet: 3.7% less).
+    Nothing without a caseParameters Uoutlet; returns the Utop written."""
+    from .preflight import patch_areas       # (preflight imports this module)
+    path = Path(case) / PARAMETERS_FILE
+    if not path.is_file():
+        return None
+    with FoamFile(path) as f:
+        if "Uoutlet" not in f:
+            return None
+        areas = patch_areas(case, ("outlet", "top"))
+        if set(areas) != {"outlet", "top"} or not areas["top"] > 0:
+            return None
+        utop = [float(c) * areas["outlet"] / areas["top"] for c in f["Uoutlet"]]
+        f["Utop"] = utop
+    return utop
+
+
 def write_control(case: str | Path, control: Mapping[str, Any]) -> None:
     """Set top-level entries of system/controlDict (endTime, deltaT, ...).
 

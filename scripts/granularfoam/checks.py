@@ -14,7 +14,7 @@
 
 Of these, five pass or fail (:func:`verdicts`): the steady state reached,
 no NaN or Inf in the latest fields and wall-stress tables, no negative wall
-normal stress (the material pulling on the wall), the discharge going the
+normal stress (the material pulling on the wall), a discharge going the
 right way (out of the outlet, in at the top) and the forces balancing
 (within :data:`FORCE_BALANCE_TOLERANCE` of the weight).
 
@@ -376,14 +376,18 @@ def verdicts(case: str | Path, log: str = SOLVER_LOG,
                         "message": "not computed: the fields are not finite"})
         return out
     mb = mass_balance(case)
-    ok = mb["outflow"] >= -FLUX_NOISE and mb["inflow"] >= -FLUX_NOISE
+    reversed_ = mb["outflow"] < -FLUX_NOISE or mb["inflow"] < -FLUX_NOISE
+    ok = mb["outflow"] > FLUX_NOISE and not reversed_
     out.append({"check": "discharge", "passed": bool(ok),
                 "message": (f"the outlet is an outflow ({mb['outflow']:.4g} m3/s) and the "
                             f"top an inflow ({mb['inflow']:.4g} m3/s)" if ok else
                             f"the flow is reversed: {mb['outflow']:.4g} m3/s out of the "
                             f"outlet, {mb['inflow']:.4g} m3/s in at the top "
                             "(postProcessing/fluxOutlet, fluxTop); are Uoutlet and Utop "
-                            "(0 0 -v)?")})
+                            "(0 0 -v)?" if reversed_ else
+                            f"nothing leaves the outlet ({mb['outflow']:.4g} m3/s, "
+                            "postProcessing/fluxOutlet): not a discharging silo; "
+                            "Uoutlet = (0 0 -vout) needs vout > 0")})
     fb = force_balance(case)
     ok = bool(np.isfinite(fb["residual"]) and abs(fb["residual"]) <= tolerance)
     out.append({"check": "force_balance", "passed": ok,
@@ -436,7 +440,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 1
         if not args.quiet:
             print(f"{prog}: {args.case}: pre-flight checks passed (constant/hRef, "
-                  "caseParameters keywords, outlet outflow and top inflow)")
+                  "caseParameters keywords, outlet outflow and top inflow of the same flux)")
         return 0
     try:
         result = {"checks": verdicts(args.case, args.log), **check_silo(args.case, args.log)}

@@ -11,7 +11,13 @@ give results that look valid.
 - the outlet's velocity is an outflow and the top's an inflow (or zero), in
   0/U (else 0.orig/U) with caseParameters' ``$name`` values, against the
   outward normals of the patches in constant/polyMesh (else geometry.json's
-  silo: outlet at z = 0 facing down, top facing up).
+  silo: outlet at z = 0 facing down, top facing up);
+- the discharge: the outlet prescribes an outflow, and the top's inflow
+  carries the same volume flux (U.n times the patch areas of
+  constant/polyMesh, at the end of the ramp, within
+  :data:`DISCHARGE_TOLERANCE`).  The top's pressure is fixed, so a top
+  inflow that does not match would be forced through by the pressure: a
+  run to a "steady" state with stresses many times the weight.
 
 :func:`preflight` raises :class:`PreflightError` naming the cause and the
 file.  ``granularfoam-check --before-run CASE`` is the command line (the
@@ -46,6 +52,12 @@ FLOW_PATCHES = {"outlet": "outflow", "top": "inflow"}
 #: Outward normals of the meshed silo (outlet at z = 0, axis z up)
 SILO_NORMALS = {"outlet": np.array([0.0, 0.0, -1.0]), "top": np.array([0.0, 0.0, 1.0])}
 
+
+#: Largest relative difference of the top's inflow from the outlet's outflow
+#: (prescribed velocities times patch areas): caseParameters' printed digits
+DISCHARGE_TOLERANCE = 1e-3
+#: Outlet conditions that prescribe its velocity (checked by value)
+PRESCRIBED = ("fixedValue", "uniformFixedValue", "fixedNormalInletOutletVelocity")
 
 #: geometry.json kinds (its "kind" entry) whose geometry is the silo's
 SILO_KINDS = (None, "silo3D")
@@ -156,17 +168,10 @@ def check_keywords(case: str | Path) -> list[str]:
     return keys
 
 
-def patch_normals(case: str | Path, patches: tuple[str, ...] = tuple(FLOW_PATCHES)
-                  ) -> dict[str, np.ndarray]:
-    """Unit outward normals of planar patches, from constant/polyMesh
-    (sum of the face area vectors), else from geometry.json's silo."""
-    case = Path(case)
+def _face_areas(case: Path, patches: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The face area vectors of each of the patches that constant/polyMesh
+    has (an array of shape (faces, 3) per patch)."""
     poly = case / "constant" / "polyMesh"
-    if not (poly / "faces").is_file():
-        if (case / "geometry.json").is_file():
-            return {p: SILO_NORMALS[p] for p in patches if p in SILO_NORMALS}
-        raise PreflightError(f"{poly} has no mesh and {case / 'geometry.json'} is "
-                             "missing: mesh the case (granularfoam-mesh) first")
     boundary = dict(FoamFile(poly / "boundary")[None])
     faces = FoamFile(poly / "faces")[None]
     if isinstance(faces, tuple):                    # faceCompactList: offsets, points
@@ -178,14 +183,41 @@ def patch_normals(case: str | Path, patches: tuple[str, ...] = tuple(FLOW_PATCHE
         if name not in boundary:
             continue
         start, n = int(boundary[name]["startFace"]), int(boundary[name]["nFaces"])
-        area = np.zeros(3)
-        for f in faces[start:start + n]:
-            p = points[np.asarray(f, dtype=int)]
-            area += 0.5 * np.cross(p, np.roll(p, -1, axis=0)).sum(axis=0)
+        out[name] = np.array([0.5 * np.cross(p, np.roll(p, -1, axis=0)).sum(axis=0)
+                              for p in (points[np.asarray(f, dtype=int)]
+                                        for f in faces[start:start + n])]).reshape(-1, 3)
+    return out
+
+
+def patch_normals(case: str | Path, patches: tuple[str, ...] = tuple(FLOW_PATCHES)
+                  ) -> dict[str, np.ndarray]:
+    """Unit outward normals of planar patches, from constant/polyMesh
+    (sum of the face area vectors), else from geometry.json's silo."""
+    case = Path(case)
+    poly = case / "constant" / "polyMesh"
+    if not (poly / "faces").is_file():
+        if (case / "geometry.json").is_file():
+            return {p: SILO_NORMALS[p] for p in patches if p in SILO_NORMALS}
+        raise PreflightError(f"{poly} has no mesh and {case / 'geometry.json'} is "
+                             "missing: mesh the case (granularfoam-mesh) first")
+    out: dict[str, np.ndarray] = {}
+    for name, sf in _face_areas(case, patches).items():
+        area = sf.sum(axis=0)
         norm = float(np.linalg.norm(area))
         if norm > 0:
             out[name] = area / norm
     return out
+
+
+def patch_areas(case: str | Path, patches: tuple[str, ...] = tuple(FLOW_PATCHES)
+                ) -> dict[str, float]:
+    """The areas [m2] of patches, from constant/polyMesh (the mesh's own:
+    of the wedge for an axisymmetric mesh); empty without a mesh."""
+    case = Path(case)
+    if not (case / "constant" / "polyMesh" / "faces").is_file():
+        return {}
+    return {name: float(np.linalg.norm(sf, axis=1).sum())
+            for name, sf in _face_areas(case, patches).items()}
 
 
 def _resolve(value: Any, params: dict[str, Any], where: str) -> Any:
@@ -278,6 +310,70 @@ def check_flow_directions(case: str | Path) -> dict[str, float]:
     return out
 
 
+def check_discharge(case: str | Path) -> dict[str, float]:
+    """The volume fluxes [m3/s, of the mesh] that 0/U prescribes at the end of
+    its ramp: {'outflow', 'inflow'}.  PreflightError if the outlet's
+    condition prescribes no velocity or no outflow, or if the top's inflow
+    differs from the outflow by more than DISCHARGE_TOLERANCE of it.
+    Nothing is checked without a mesh or for a top velocity that is not a
+    plain value (a Function1 of its own)."""
+    case = Path(case)
+    path = case / "0" / "U"
+    if not path.is_file():
+        path = case / "0.orig" / "U"
+    pfile = case / PARAMETERS_FILE
+    params = ({k: v for k, v in FoamFile(pfile).as_dict().items()}
+              if pfile.is_file() else {})
+    boundary = FoamFile(path)["boundaryField"]
+    areas = patch_areas(case)
+    normals = patch_normals(case)
+    if "outlet" not in areas or "outlet" not in boundary:
+        return {}
+    flux: dict[str, float] = {}
+    for patch in FLOW_PATCHES:
+        if patch not in boundary or patch not in areas:
+            continue
+        bc = boundary[patch]
+        bc = bc.as_dict() if hasattr(bc, "as_dict") else dict(bc)
+        where = f"{path}: boundaryField.{patch}"
+        kind = bc.get("type")
+        if patch == "outlet" and kind not in PRESCRIBED:
+            raise PreflightError(
+                f"{where}: type {kind} prescribes no discharge: the outlet of a "
+                "discharging silo needs its velocity, uniformFixedValue ramped to "
+                "$Uoutlet = (0 0 -vout) with vout > 0 (as in the tutorial's 0.orig/U)")
+        values = [u for _, u in _vectors(bc, params, where) if u.shape == (3,)]
+        if not values:
+            continue
+        # the last value: of a table, its last entry (the end of the ramp)
+        flux[patch] = float(values[-1] @ normals[patch]) * areas[patch]
+    out = flux.get("outlet")
+    if out is None:
+        return {}
+    via = f" (Uoutlet in {pfile})" if (pfile.is_file() and "Uoutlet" in params) else ""
+    if not out > 0:
+        raise PreflightError(
+            f"{path}: boundaryField.outlet: the velocity lets nothing out of the "
+            f"silo{via}: a discharging silo needs Uoutlet = (0 0 -vout) with vout > 0")
+    result = {"outflow": out}
+    if "top" in flux:
+        inflow = -flux["top"]
+        result["inflow"] = inflow
+        if abs(inflow - out) > DISCHARGE_TOLERANCE * out:
+            ratio = inflow / out
+            utop = -out / areas["top"]
+            raise PreflightError(
+                f"{path}: boundaryField.top: the top's inflow is {ratio:.4g} times "
+                f"the outlet's outflow ({inflow:.4g} against {out:.4g} m3/s on the "
+                "mesh): the material cannot leave as fast as it comes in (or the "
+                "reverse), and the fixed pressure at the top would force the "
+                "difference through; give Utop = Uoutlet A_outlet/A_top, on this "
+                f"mesh (0 0 {utop:.6g}) m/s, in {pfile} (granularfoam-setup writes "
+                "Uoutlet (r_outlet/R_bin)^2, the 3-D silo's mesher the meshed areas' "
+                "ratio)")
+    return result
+
+
 def preflight(case: str | Path) -> dict[str, Any]:
     """All pre-flight checks of a silo case; PreflightError at the first that fails."""
     case = Path(case)
@@ -285,4 +381,5 @@ def preflight(case: str | Path) -> dict[str, Any]:
         raise PreflightError(f"{case / 'system' / 'controlDict'} missing: not a case")
     return {"hRef": check_href(case),
             "caseParameters": check_keywords(case),
-            "normal_velocity": check_flow_directions(case)}
+            "normal_velocity": check_flow_directions(case),
+            "discharge": check_discharge(case)}

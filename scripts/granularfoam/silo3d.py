@@ -32,6 +32,7 @@ import gmsh
 import numpy as np
 
 from . import en1991
+from .case import write_mesh_top_inflow
 from .geometry import SiloGeometry
 from .gmshcase import save_msh
 from .mesh import check_mesh, msh_to_case
@@ -119,7 +120,8 @@ def write_silo3d_msh(path: str | Path, s: Silo3D) -> Path:
 
 
 def make_silo3d_mesh(case_dir: str | Path, s: Silo3D | None = None, check: bool = True) -> Path:
-    """Mesh the 3-D silo into case_dir (constant/polyMesh, hRef, geometry.json)."""
+    """Mesh the 3-D silo into case_dir (constant/polyMesh, hRef, geometry.json,
+    and caseParameters' Utop from the meshed outlet's and top's areas)."""
     s = Silo3D() if s is None else s
     case = msh_to_case(case_dir, lambda p: write_silo3d_msh(p, s), MSH_NAME, PATCH_TYPES,
                        s.geometry.free_surface_height)
@@ -131,6 +133,7 @@ def make_silo3d_mesh(case_dir: str | Path, s: Silo3D | None = None, check: bool 
             raise RuntimeError(f"checkMesh failed in {case}; see {case / 'log.checkMesh'}")
         info.update(n_cells=r.n_cells, volume=r.volume)
     (case / "geometry.json").write_text(json.dumps(info, indent=2) + "\n")
+    write_mesh_top_inflow(case)
     return case
 
 
