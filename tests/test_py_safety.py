@@ -155,6 +155,37 @@ def test_the_mesh_top_inflow_carries_the_outlet_flux(tmp_path):
     assert write_mesh_top_inflow(case)[2] > -0.05 * 0.25**2
 
 
+def test_a_failed_run_gets_no_results_and_its_log_is_checked(case, tmp_path):
+    """A run that ends in an error (here: its end time reached without the
+    steady state, failAtEnd yes): Allrun exits 1 and leaves only its own
+    log, log.granularPimpleFoam.run; granularfoam-check reads that log by
+    default (exit 1, "FAILED: steady", not exit 2 "no solver log"), and
+    granularfoam-results writes nothing (exit 1, "the run failed")."""
+    with FoamFile(case / "system" / "controlDict") as f:
+        f["endTime"] = 6
+        f["writeInterval"] = 2
+        for name, fo in f["functions"].as_dict().items():
+            if isinstance(fo, dict) and "conditions" in fo:
+                for cond in fo["conditions"]:
+                    f["functions", name, "conditions", cond, "failAtEnd"] = True
+    run = subprocess.run(["./Allrun"], cwd=case, capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 1, run.stdout[-2000:] + run.stderr[-2000:]
+    assert (case / "log.granularPimpleFoam.run").is_file()
+    assert not (case / "log.granularPimpleFoam").exists()
+    check = subprocess.run(["granularfoam-check", str(case), "--quiet"],
+                           capture_output=True, text=True)
+    assert check.returncode == 1, check.stdout + check.stderr
+    assert "FAILED: steady: log.granularPimpleFoam.run has no 'steady state reached'" \
+        in check.stderr
+    res = subprocess.run(["granularfoam-results", str(case), "--output-dir",
+                          str(tmp_path / "res"), "--no-render"],
+                         capture_output=True, text=True)
+    assert res.returncode == 1, res.stdout + res.stderr
+    assert "the run failed (log.granularPimpleFoam.run:" in res.stderr
+    assert not (tmp_path / "res").exists()
+
+
 def test_misspelt_case_parameter_is_refused(case):
     text = (case / "caseParameters").read_text()
     (case / "caseParameters").write_text(text + "\nkPrim 5;\n")
@@ -366,7 +397,8 @@ def test_own_silo_passes_the_checks(own_silo, tmp_path):
 
 def test_check_fails_when_nothing_leaves_the_outlet(own_silo, tmp_path):
     """A run whose outlet let nothing out (its fluxOutlet and fluxTop rows
-    set to 0, as a no-flow outlet gives) fails the discharge check."""
+    set to 0, as a no-flow outlet gives) fails the discharge check, and
+    granularfoam-results writes nothing."""
     case = tmp_path / "noflow"
     shutil.copytree(own_silo, case, symlinks=True)
     for name in ("fluxOutlet", "fluxTop"):
@@ -378,6 +410,11 @@ def test_check_fails_when_nothing_leaves_the_outlet(own_silo, tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 1, proc.stdout + proc.stderr
     assert "FAILED: discharge: nothing leaves the outlet (0 m3/s" in proc.stderr
+    res = subprocess.run(["granularfoam-results", str(case), "--output-dir",
+                          str(tmp_path / "res"), "--no-render"],
+                         capture_output=True, text=True)
+    assert res.returncode == 1 and "nothing leaves the outlet" in res.stderr, res.stderr
+    assert not (tmp_path / "res").exists()
 
 
 @pytest.mark.parametrize("damage,failed", [

@@ -34,7 +34,9 @@ from foamlib import FoamCase
 from . import age, checks, en1991
 from .case import (GEOMETRY_FILE, PARAMETERS_FILE, case_density, case_geometry, case_gravity,
                    foam_file, read_case_parameters)
-from .checks import FLUX_NOISE, mass_balance, negative_wall_stress, non_finite
+from .checks import (FLUX_NOISE, mass_balance, negative_wall_stress, non_finite,
+                     solver_log)
+from .foam import read_log
 from .fits import (JANSSEN_PHI_W_BOUNDS, WALKER_F_BOUNDS, WALKER_PHI_BOUNDS, SiloFit, at_bound,
                    fit_silo)
 from .flowfield import plot_flow_field, read_flow_field
@@ -215,10 +217,19 @@ def fit_case(case: str | Path, name: str = DEFAULT_NAME, time: str | None = None
 
 def refuse_bad_run(case: str | Path, time: str | None = None) -> None:
     """ValueError naming the cause if a run's latest write (or ``time``) is
-    no result at all: NaN or Inf in the fields or the wall stress,
-    sigma_n < 0 on a wall face, or the discharge reversed (material in at
-    the outlet or out at the top; if the case has the flux tables)
-    (granularfoam.checks)."""
+    no result at all: the run failed (its solver log ends in an error, for
+    the latest write), NaN or Inf in the fields or the wall stress,
+    sigma_n < 0 on a wall face, or the discharge reversed or zero (material
+    in at the outlet or out at the top, or nothing out; if the case has the
+    flux tables) (granularfoam.checks)."""
+    log = Path(case) / solver_log(case)
+    if time is None and log.is_file():
+        fatal = read_log(log).fatal
+        if fatal:
+            raise ValueError(
+                f"{case}: the run failed ({log.name}: {fatal}): its latest write is "
+                "not a result, no results written (granularfoam-check; --time T "
+                "for a write of one's own choosing)")
     bad = non_finite(case, time)
     if bad:
         raise ValueError(f"{case}: NaN or Inf in " + "; ".join(bad)
@@ -239,6 +250,10 @@ def refuse_bad_run(case: str | Path, time: str | None = None) -> None:
             f"{case}: the discharge is reversed ({mb['outflow']:.4g} m3/s out of the "
             f"outlet, {mb['inflow']:.4g} m3/s in at the top): no results written; are "
             "Uoutlet and Utop (0 0 -v)? (granularfoam-check)")
+    if not mb["outflow"] > FLUX_NOISE:
+        raise ValueError(
+            f"{case}: nothing leaves the outlet ({mb['outflow']:.4g} m3/s): not a "
+            "discharging silo, no results written (granularfoam-check)")
 
 
 def case_results(case: str | Path, output_dir: str | Path, time: str | None = None,

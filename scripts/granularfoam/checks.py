@@ -77,6 +77,18 @@ def _latest_dat(case: Path, name: str, file: str) -> Path:
     return files[-1]
 
 
+def solver_log(case: str | Path) -> str:
+    """The name of a case's solver log: the newer of ``log.granularPimpleFoam``
+    (granularfoam-run's, and the Allrun's copy after a run that succeeded)
+    and ``log.granularPimpleFoam.run`` (the Allrun's own, also after a run
+    that failed); SOLVER_LOG if neither exists."""
+    case = Path(case)
+    logs = [p for p in (case / SOLVER_LOG, case / f"{SOLVER_LOG}.run") if p.is_file()]
+    if not logs:
+        return SOLVER_LOG
+    return max(logs, key=lambda p: p.stat().st_mtime).name
+
+
 def steady_time(case: str | Path, log: str = SOLVER_LOG) -> float | None:
     """The time at which granularSteadyState declared the steady state, or None.
 
@@ -305,8 +317,13 @@ def negative_wall_stress(case: str | Path, time: str | None = None,
 
 
 def _values(field: Any) -> list[np.ndarray]:
-    """The numbers of a foamlib field: internal and boundary values."""
-    arrays = [np.asarray(field.internal_field, dtype=float).ravel()]
+    """The numbers of a foamlib field: internal and boundary values (an
+    initial field's unexpanded ``uniform $name`` is not a number: left out)."""
+    arrays = []
+    try:
+        arrays.append(np.asarray(field.internal_field, dtype=float).ravel())
+    except (TypeError, ValueError):
+        pass
     for patch in field.boundary_field.values():
         if not isinstance(patch, Mapping):
             continue
@@ -423,8 +440,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="granularfoam-check", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("case", type=Path)
-    ap.add_argument("--log", default=SOLVER_LOG,
-                    help="the solver log in CASE (default: %(default)s)")
+    ap.add_argument("--log", default=None,
+                    help=f"the solver log in CASE (default: the newer of {SOLVER_LOG} "
+                         f"and {SOLVER_LOG}.run, which a failed Allrun leaves)")
     ap.add_argument("--json", type=Path, help="write the checks to this file")
     ap.add_argument("--before-run", action="store_true",
                     help="the pre-flight checks of a case before its solver runs")
@@ -442,8 +460,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"{prog}: {args.case}: pre-flight checks passed (constant/hRef, "
                   "caseParameters keywords, outlet outflow and top inflow of the same flux)")
         return 0
+    log = args.log or solver_log(args.case)
     try:
-        result = {"checks": verdicts(args.case, args.log), **check_silo(args.case, args.log)}
+        result = {"checks": verdicts(args.case, log), **check_silo(args.case, log)}
     except (FileNotFoundError, ValueError, KeyError, EnvironmentMissing,
             subprocess.CalledProcessError) as e:
         what = e.args[0] if isinstance(e, KeyError) and e.args else e
