@@ -158,3 +158,24 @@ def test_case_loads_from_a_fit_json(tmp_path):
     assert doc["K_from_phi"]["material"]["K"] == pytest.approx(1.1 * (1 - math.sin(
         math.radians(10.0))))
     assert "UNCONFIRMED" in doc["K_from_phi"]["K_source"]
+
+
+def test_a_fit_on_a_bound_gives_no_k_from_phi_and_is_flagged(tmp_path):
+    """phi = 89 deg on the Walker fit's bound (fit.json's at_bound): K =
+    1.1 (1 - sin phi) would be 1.7e-4 and its loads nothing; that variant is
+    left out with the reason, and the fitted-K variant that takes the bound
+    phi for the hopper's F_e carries a warning.  A fit inside its bounds has
+    neither."""
+    a = math.degrees(math.atan(0.4))
+    inside = {"phi": 30.0, "phi_w_bin": a, "phi_w_hopper": a, "K": 1.0, "at_bound": []}
+    en1991.write_design_loads(inside, GEO, 10000 / 9.81, 9.81, tmp_path / "in.json")
+    doc = json.loads((tmp_path / "in.json").read_text())
+    assert "warning" not in doc["fitted_K"] and "material" in doc["K_from_phi"]
+    bound = {**inside, "phi": 89.0, "at_bound": ["phi"]}
+    variants = en1991.write_design_loads(bound, GEO, 10000 / 9.81, 9.81,
+                                         tmp_path / "bound.json")
+    assert set(variants) == {"fitted_K"}
+    doc = json.loads((tmp_path / "bound.json").read_text())
+    assert doc["K_from_phi"]["skipped"].startswith("the fit's phi (89 deg) is on a bound")
+    assert doc["fitted_K"]["fit_at_bound"] == ["phi"]
+    assert "not design loads" in doc["fitted_K"]["warning"]

@@ -405,17 +405,28 @@ def design_loads(geometry: SiloGeometry, mat: Material, K_source: str = "given",
                        p_nf=hop["p_nf"], p_ne=hop["p_ne"], coefficients=coeff)
 
 
+def fit_at_bound(fit: dict[str, Any], K: float | None = None) -> list[str]:
+    """The angles of the fit that :func:`material_from_fit` takes (the K-free
+    fit's for K None, if fit.json has one) that ended on a bound of the
+    fits' search (fit.json's ``at_bound``): not material values."""
+    src = fit.get("K_free", fit) if K is None else fit
+    return list(src.get("at_bound", []))
+
+
 def case_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float,
                       g: float) -> dict[str, DesignLoads]:
     """The two variants written by granularfoam-results: K fitted to the
-    computed bin ("fitted K") and K from phi_i by eq. 4.7 ("K from phi_i")."""
+    computed bin ("fitted K") and K from phi_i by eq. 4.7 ("K from phi_i").
+    The second is left out when fit.json's phi is on a bound of its fit
+    (phi = 89 deg gives K = 1.7e-4: no material)."""
     fitted = material_from_fit(fit, rho, g)
     src = ("K-free Janssen/Walker fit (its K, phi_w and phi)" if "K_free" in fit
            else "fit.json (its K, phi_w and phi)")
     variants = {"fitted_K": design_loads(geometry, fitted, src)}
-    en = material_from_fit(fit, rho, g, K=k_from_phi(float(fit["phi"])))
-    variants["K_from_phi"] = design_loads(
-        geometry, en, "K = 1.1 (1 - sin phi_i), eq. 4.7 (UNCONFIRMED)")
+    if "phi" not in fit_at_bound(fit, K=0.0):
+        en = material_from_fit(fit, rho, g, K=k_from_phi(float(fit["phi"])))
+        variants["K_from_phi"] = design_loads(
+            geometry, en, "K = 1.1 (1 - sin phi_i), eq. 4.7 (UNCONFIRMED)")
     return variants
 
 
@@ -454,9 +465,21 @@ def write_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float, 
                                      "factors; gamma = rho g"}
     for name, loads in variants.items():
         doc[name] = loads.summary()
+        bound = fit_at_bound(fit, None if name == "fitted_K" else 0.0)
+        if bound:
+            # the hopper's discharge ratio F_e takes phi_i, the bin's mu phi_w
+            doc[name]["fit_at_bound"] = bound
+            doc[name]["warning"] = (
+                "the fit's " + ", ".join(bound) + " ended on a bound of its search: "
+                "not material values, and the loads that take them (phi_i: the "
+                "hopper's discharge ratio F_e; phi_w: mu, mu_h) are not design loads")
         if profile is not None:
             doc[name]["comparison"] = compare(loads, profile.z, profile.sigma_n,
                                               profile.patch)
+    if "K_from_phi" not in variants:
+        doc["K_from_phi"] = {"skipped": f"the fit's phi ({float(fit['phi']):.4g} deg) is "
+                                        "on a bound of its search, not a material value: "
+                                        "K = 1.1 (1 - sin phi_i) not computed"}
     Path(path).write_text(json.dumps(doc, indent=2) + "\n")
     return variants
 
