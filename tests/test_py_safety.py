@@ -90,6 +90,13 @@ def test_href_not_at_the_top_is_refused(case):
     _refused(case, "constant/hRef", "hRef = 0 m, but the top (free surface) is at z = 2.5 m")
 
 
+def test_href_with_wrong_dimensions_is_refused(case):
+    text = (case / "constant" / "hRef").read_text()
+    assert "[0 1 0 0 0 0 0]" in text
+    (case / "constant" / "hRef").write_text(text.replace("[0 1 0 0 0 0 0]", "[0 1 -1 0 0 0 0]"))
+    _refused(case, "constant/hRef: dimensions [0 1 -1 0 0 0 0]: hRef is a height")
+
+
 def test_outlet_pointing_up_is_refused(case):
     with FoamFile(case / "caseParameters") as f:
         f["Uoutlet"] = [0.0, 0.0, 0.05]
@@ -184,6 +191,19 @@ def test_a_failed_run_gets_no_results_and_its_log_is_checked(case, tmp_path):
     assert res.returncode == 1, res.stdout + res.stderr
     assert "the run failed (log.granularPimpleFoam.run:" in res.stderr
     assert not (tmp_path / "res").exists()
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("rampTime", 0, "caseParameters: rampTime 0: parameter 'rampTime' must be > 0 [s]"),
+    ("mu", -0.3, "caseParameters: mu -0.3: parameter 'mu' must be > 0 [-]"),
+])
+def test_case_parameter_out_of_range_is_refused(case, key, value, message):
+    """A caseParameters value edited by hand, checked as --set checks it
+    (rampTime 0 stopped the solver with "out-of-order value: 0 at index 1"
+    of the outlet's ramp table, naming neither the keyword nor the file)."""
+    with FoamFile(case / "caseParameters") as f:
+        f[key] = value
+    _refused(case, message)
 
 
 def test_misspelt_case_parameter_is_refused(case):

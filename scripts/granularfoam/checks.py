@@ -16,7 +16,7 @@ Of these, five pass or fail (:func:`verdicts`): the steady state reached,
 no NaN or Inf in the latest fields and wall-stress tables, no negative wall
 normal stress (the material pulling on the wall), a discharge going the
 right way (out of the outlet, in at the top) and the forces balancing
-(within :data:`FORCE_BALANCE_TOLERANCE` of the weight).
+(within 2% of the weight, :data:`FORCE_BALANCE_TOLERANCE`).
 
 Command line: ``granularfoam-check CASE [--log LOG] [--json FILE]``: exit 0
 if all five pass, 1 if one fails (the failures are printed), 2 if an input
@@ -437,7 +437,9 @@ def check_silo(case: str | Path, log: str = SOLVER_LOG) -> dict[str, Any]:
 def main(argv: Sequence[str] | None = None) -> int:
     """granularfoam-check: the checks of a finished silo run (or, with
     --before-run, of a case about to run)."""
-    ap = argparse.ArgumentParser(prog="granularfoam-check", description=__doc__,
+    # the module's docstring without its Sphinx roles (:func:`x` -> x)
+    ap = argparse.ArgumentParser(prog="granularfoam-check",
+                                 description=re.sub(r":\w+:`([^`]*)`", r"\1", __doc__),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("case", type=Path)
     ap.add_argument("--log", default=None,
@@ -454,7 +456,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             preflight(args.case)
         except (PreflightError, FileNotFoundError) as e:
-            print(f"{prog}: {args.case} must not be run: {e}", file=sys.stderr)
+            # the case's own name when run in it (Allrun: '.')
+            name = args.case.resolve().name if str(args.case) == "." else args.case
+            print(f"{prog}: {name} must not be run: {e}", file=sys.stderr)
             return 1
         if not args.quiet:
             print(f"{prog}: {args.case}: pre-flight checks passed (constant/hRef, "

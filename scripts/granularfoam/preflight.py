@@ -7,7 +7,10 @@ give results that look valid.
   a wrong height would put the free surface elsewhere and the silo in tension);
   geometry.json's ``kind`` says whose it is: the silo's (no kind), the
   flat-bottomed silo's (``flatSilo``) or the 3-D silo's (``silo3D``);
-- caseParameters: no unknown keyword (a typo), with the closest valid one;
+- caseParameters: no unknown keyword (a typo), with the closest valid one,
+  and the silo's parameters in their ranges (granularfoam.case.PARAMETERS:
+  a rampTime of 0 made the outlet's ramp table fail with "out-of-order
+  value", naming neither);
 - the outlet's velocity is an outflow and the top's an inflow (or zero), in
   0/U (else 0.orig/U) with caseParameters' ``$name`` values, against the
   outward normals of the patches in constant/polyMesh (else geometry.json's
@@ -36,7 +39,7 @@ from typing import Any, Iterator
 import numpy as np
 from foamlib import FoamFile
 
-from .case import PARAMETERS_FILE, STORED, template_dir
+from .case import PARAMETERS, PARAMETERS_FILE, STORED, template_dir
 
 #: caseParameters keywords besides the stored parameters of granularfoam.case
 CASE_KEYWORDS = ("Uoutlet", "Utop")
@@ -102,6 +105,13 @@ def check_href(case: str | Path) -> float:
         raise PreflightError(f"{path}: no readable 'value' (a height [m]): {e}") from None
     if not math.isfinite(value):
         raise PreflightError(f"{path}: value must be a finite height [m], got {value}")
+    dims = FoamFile(path).get("dimensions")
+    if dims is not None and tuple(dims) != (0, 1, 0, 0, 0, 0, 0):
+        # the solver would stop on "Different dimensions for '(a - b)'", naming
+        # neither the file nor the keyword
+        given = " ".join(f"{float(d):g}" for d in dims)
+        raise PreflightError(f"{path}: dimensions [{given}]: hRef is a height, "
+                             "dimensions [0 1 0 0 0 0 0]")
     geo = case / "geometry.json"
     if geo.is_file():
         top = top_height(geo)
@@ -166,6 +176,25 @@ def check_keywords(case: str | Path) -> list[str]:
         raise PreflightError(f"{path}: unknown keyword {k!r} (not a parameter of the "
                              f"silo case and not used by any of its files){hint}")
     return keys
+
+
+def check_values(case: str | Path) -> dict[str, Any]:
+    """caseParameters' values of the silo's parameters (granularfoam.case's
+    STORED ones that are there), each checked as granularfoam-setup --set
+    checks it; PreflightError naming the keyword and the file."""
+    path = Path(case) / PARAMETERS_FILE
+    if not path.is_file():
+        return {}
+    out: dict[str, Any] = {}
+    for key, value in FoamFile(path).as_dict().items():
+        if key not in STORED:
+            continue
+        value = _plain(value)
+        try:
+            out[key] = PARAMETERS[key].check(value)
+        except ValueError as e:
+            raise PreflightError(f"{path}: {key} {value}: {e}") from None
+    return out
 
 
 def _face_areas(case: Path, patches: tuple[str, ...]) -> dict[str, np.ndarray]:
@@ -381,5 +410,6 @@ def preflight(case: str | Path) -> dict[str, Any]:
         raise PreflightError(f"{case / 'system' / 'controlDict'} missing: not a case")
     return {"hRef": check_href(case),
             "caseParameters": check_keywords(case),
+            "values": check_values(case),
             "normal_velocity": check_flow_directions(case),
             "discharge": check_discharge(case)}
