@@ -164,8 +164,8 @@ def test_the_mesh_top_inflow_carries_the_outlet_flux(tmp_path):
 
 def test_a_failed_run_gets_no_results_and_its_log_is_checked(case, tmp_path):
     """A run that ends in an error (here: its end time reached without the
-    steady state, failAtEnd yes): Allrun exits 1 and leaves only its own
-    log, log.granularPimpleFoam.run; granularfoam-check reads that log by
+    steady state, failAtEnd yes): Allrun exits 1, prints the solver's error
+    and leaves only its own log, log.granularPimpleFoam.run; granularfoam-check reads that log by
     default (exit 1, "FAILED: steady", not exit 2 "no solver log"), and
     granularfoam-results writes nothing (exit 1, "the run failed")."""
     with FoamFile(case / "system" / "controlDict") as f:
@@ -178,6 +178,8 @@ def test_a_failed_run_gets_no_results_and_its_log_is_checked(case, tmp_path):
     run = subprocess.run(["./Allrun"], cwd=case, capture_output=True, text=True,
                          timeout=600)
     assert run.returncode == 1, run.stdout[-2000:] + run.stderr[-2000:]
+    # Allrun shows the solver's error, not only where to look for it
+    assert "FOAM FATAL IO ERROR" in run.stderr and "without the steady state" in run.stderr
     assert (case / "log.granularPimpleFoam.run").is_file()
     assert not (case / "log.granularPimpleFoam").exists()
     check = subprocess.run(["granularfoam-check", str(case), "--quiet"],

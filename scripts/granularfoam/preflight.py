@@ -193,7 +193,9 @@ def check_values(case: str | Path) -> dict[str, Any]:
         try:
             out[key] = PARAMETERS[key].check(value)
         except ValueError as e:
-            raise PreflightError(f"{path}: {key} {value}: {e}") from None
+            hint = (" (a missing ';' after it?)" if isinstance(value, (tuple, list))
+                    else "")
+            raise PreflightError(f"{path}: {key} {value}: {e}{hint}") from None
     return out
 
 
