@@ -494,9 +494,11 @@ def results_main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="granularfoam-results",
         description="The results of a silo case at the latest wall-stress time: "
-                    "fit.json, wallNormalStress.png (Fig. 5, Janssen/Walker fits), "
-                    "wallFriction.png, flowField.png (Fig. 4 style) and paraview/*.png "
-                    "(pvbatch through xvfb-run), listed in results.json.")
+                    "fit.json, wallNormalStress.png (Fig. 5, Janssen/Walker fits and "
+                    "the EN 1991-4 loads), en1991.json, wallFriction.png, flowField.png "
+                    "(Fig. 4 style), age.png and age.json (the residence time, if the "
+                    "run solved it) and paraview/*.png (pvbatch through xvfb-run), "
+                    "listed in results.json.")
     p.add_argument("case", type=Path, help="case folder (meshed by granularfoam-mesh)")
     p.add_argument("--output-dir", type=Path, default=None,
                    help="where to write (default: CASE/results)")
