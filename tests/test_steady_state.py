@@ -197,6 +197,17 @@ def test_negative_wall_stress_never_passes(case_dir):
     assert t_end < 60
 
 
+def _refused_before_the_first_step(case: Path, message: str) -> None:
+    """The solver stops with a FatalIOError holding message, naming the
+    condition's dictionary, before its first time step."""
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout and message in proc.stdout, \
+        proc.stdout[-1500:]
+    assert "system/controlDict.functions.steadyState.conditions.steady" in proc.stdout
+    assert "Time = 1\n" not in proc.stdout
+
+
 @pytest.mark.parametrize("change, message", [
     ({"tolerance": -1}, "tolerance -1: must be > 0"),
     ({"interval": 0}, "interval 0: must be > 0 [s]"),
@@ -212,13 +223,7 @@ def test_negative_wall_stress_never_passes(case_dir):
     ({"extrapolte": True}, "Unknown keyword extrapolte (did you mean extrapolate?)"),
 ])
 def test_bad_settings_name_the_keyword_and_the_file(case_dir, change, message):
-    case = _column(case_dir, "bad", **change)
-    proc = foam("granularPimpleFoam", case, check=False)
-    assert proc.returncode != 0
-    assert "FOAM FATAL IO ERROR" in proc.stdout and message in proc.stdout, \
-        proc.stdout[-1500:]
-    assert "system/controlDict.functions.steadyState.conditions.steady" in proc.stdout
-    assert "Time = 1" not in proc.stdout
+    _refused_before_the_first_step(_column(case_dir, "bad", **change), message)
 
 
 def test_function_objects_read_must_come_first(case_dir):
@@ -301,9 +306,4 @@ def test_function_objects_not_executed_every_step_are_refused(case_dir, name, co
     with FoamFile(case / "system" / "controlDict") as cd:
         for key, value in control.items():
             cd["functions", name, key] = value
-    proc = foam("granularPimpleFoam", case, check=False)
-    assert proc.returncode != 0
-    assert "FOAM FATAL IO ERROR" in proc.stdout and message in proc.stdout, \
-        proc.stdout[-1500:]
-    assert "system/controlDict.functions.steadyState.conditions.steady" in proc.stdout
-    assert "Time = 1\n" not in proc.stdout
+    _refused_before_the_first_step(case, message)
