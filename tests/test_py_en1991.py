@@ -47,11 +47,15 @@ from __future__ import annotations
 import json
 import math
 
+import matplotlib
 import numpy as np
 import pytest
 
-from granularfoam import en1991
-from granularfoam.geometry import SiloGeometry
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from granularfoam import en1991  # noqa: E402
+from granularfoam.geometry import SiloGeometry  # noqa: E402
 
 GEO = SiloGeometry()
 MAT = en1991.Material(gamma=10000.0, K=0.5, mu=0.4, mu_h=0.4, phi_i=30.0, C_op=0.5)
@@ -160,22 +164,28 @@ def test_case_loads_from_a_fit_json(tmp_path):
     assert "UNCONFIRMED" in doc["K_from_phi"]["K_source"]
 
 
-def test_a_fit_on_a_bound_gives_no_k_from_phi_and_is_flagged(tmp_path):
-    """phi = 89 deg on the Walker fit's bound (fit.json's at_bound): K =
-    1.1 (1 - sin phi) would be 1.7e-4 and its loads nothing; that variant is
-    left out with the reason, and the fitted-K variant that takes the bound
-    phi for the hopper's F_e carries a warning.  A fit inside its bounds has
-    neither."""
+def test_a_fit_on_a_bound_gives_no_loads_from_it(tmp_path):
+    """phi = 89 deg on the Walker fit's bound: K = 1.1 (1 - sin phi) would be
+    1.7e-4, and phi_i enters the hopper's F_e.  A variant whose angles are
+    on a bound is left out with the reason: here the K = 1 fit's phi on its
+    bound (no K_from_phi), and then the K-free fit's too (no fitted_K, and
+    nothing drawn).  A fit inside its bounds has both."""
     a = math.degrees(math.atan(0.4))
-    inside = {"phi": 30.0, "phi_w_bin": a, "phi_w_hopper": a, "K": 1.0, "at_bound": []}
-    en1991.write_design_loads(inside, GEO, 10000 / 9.81, 9.81, tmp_path / "in.json")
-    doc = json.loads((tmp_path / "in.json").read_text())
-    assert "warning" not in doc["fitted_K"] and "material" in doc["K_from_phi"]
-    bound = {**inside, "phi": 89.0, "at_bound": ["phi"]}
+    inside = {"phi": 30.0, "phi_w_bin": a, "phi_w_hopper": a, "K": 1.0}
+    assert set(en1991.write_design_loads(inside, GEO, 10000 / 9.81, 9.81,
+                                         tmp_path / "in.json")) == {"fitted_K", "K_from_phi"}
+    bound = {**inside, "phi": 89.0, "K_free": {**inside, "K": 0.5}}
     variants = en1991.write_design_loads(bound, GEO, 10000 / 9.81, 9.81,
                                          tmp_path / "bound.json")
     assert set(variants) == {"fitted_K"}
     doc = json.loads((tmp_path / "bound.json").read_text())
-    assert doc["K_from_phi"]["skipped"].startswith("the fit's phi (89 deg) is on a bound")
-    assert doc["fitted_K"]["fit_at_bound"] == ["phi"]
-    assert "not design loads" in doc["fitted_K"]["warning"]
+    assert doc["K_from_phi"]["skipped"].startswith("the fit's phi (89 deg) on a bound")
+    assert doc["K_from_phi"]["fit_at_bound"] == ["phi"]
+    both = {**bound, "K_free": {**bound["K_free"], "phi": 89.0}}
+    assert en1991.write_design_loads(both, GEO, 10000 / 9.81, 9.81,
+                                     tmp_path / "both.json") == {}
+    doc = json.loads((tmp_path / "both.json").read_text())
+    assert "no loads computed" in doc["fitted_K"]["skipped"]
+    fig, ax = plt.subplots()
+    en1991.draw_design_loads(ax, {})                  # nothing to draw
+    assert not ax.lines

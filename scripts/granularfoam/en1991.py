@@ -81,6 +81,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .fits import at_bound
 from .geometry import SiloGeometry
 
 #: Empirical coefficient b of the hopper filling pressure ratio (6.3.2)
@@ -406,24 +407,28 @@ def design_loads(geometry: SiloGeometry, mat: Material, K_source: str = "given",
 
 
 def fit_at_bound(fit: dict[str, Any], K: float | None = None) -> list[str]:
-    """The angles of the fit that :func:`material_from_fit` takes (the K-free
-    fit's for K None, if fit.json has one) that ended on a bound of the
-    fits' search (fit.json's ``at_bound``): not material values."""
+    """The angles that :func:`material_from_fit` takes (the K-free fit's for
+    K None, if fit.json has one, else fit.json's own) that are on a bound of
+    the fits' search (:func:`granularfoam.fits.at_bound`): not material
+    values."""
     src = fit.get("K_free", fit) if K is None else fit
-    return list(src.get("at_bound", []))
+    return at_bound(src)
 
 
 def case_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float,
                       g: float) -> dict[str, DesignLoads]:
     """The two variants written by granularfoam-results: K fitted to the
     computed bin ("fitted K") and K from phi_i by eq. 4.7 ("K from phi_i").
-    The second is left out when fit.json's phi is on a bound of its fit
-    (phi = 89 deg gives K = 1.7e-4: no material)."""
-    fitted = material_from_fit(fit, rho, g)
-    src = ("K-free Janssen/Walker fit (its K, phi_w and phi)" if "K_free" in fit
-           else "fit.json (its K, phi_w and phi)")
-    variants = {"fitted_K": design_loads(geometry, fitted, src)}
-    if "phi" not in fit_at_bound(fit, K=0.0):
+    A variant whose angles are on a bound of their fit is left out (phi =
+    89 deg is no material: K = 1.1 (1 - sin phi) = 1.7e-4, and phi_i enters
+    the hopper's F_e)."""
+    variants: dict[str, DesignLoads] = {}
+    if not fit_at_bound(fit):
+        fitted = material_from_fit(fit, rho, g)
+        src = ("K-free Janssen/Walker fit (its K, phi_w and phi)" if "K_free" in fit
+               else "fit.json (its K, phi_w and phi)")
+        variants["fitted_K"] = design_loads(geometry, fitted, src)
+    if not fit_at_bound(fit, K=0.0):
         en = material_from_fit(fit, rho, g, K=k_from_phi(float(fit["phi"])))
         variants["K_from_phi"] = design_loads(
             geometry, en, "K = 1.1 (1 - sin phi_i), eq. 4.7 (UNCONFIRMED)")
@@ -465,21 +470,17 @@ def write_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float, 
                                      "factors; gamma = rho g"}
     for name, loads in variants.items():
         doc[name] = loads.summary()
-        bound = fit_at_bound(fit, None if name == "fitted_K" else 0.0)
-        if bound:
-            # the hopper's discharge ratio F_e takes phi_i, the bin's mu phi_w
-            doc[name]["fit_at_bound"] = bound
-            doc[name]["warning"] = (
-                "the fit's " + ", ".join(bound) + " ended on a bound of its search: "
-                "not material values, and the loads that take them (phi_i: the "
-                "hopper's discharge ratio F_e; phi_w: mu, mu_h) are not design loads")
         if profile is not None:
             doc[name]["comparison"] = compare(loads, profile.z, profile.sigma_n,
                                               profile.patch)
-    if "K_from_phi" not in variants:
-        doc["K_from_phi"] = {"skipped": f"the fit's phi ({float(fit['phi']):.4g} deg) is "
-                                        "on a bound of its search, not a material value: "
-                                        "K = 1.1 (1 - sin phi_i) not computed"}
+    for name, K in (("fitted_K", None), ("K_from_phi", 0.0)):
+        if name not in variants:
+            src = fit.get("K_free", fit) if K is None else fit
+            bound = fit_at_bound(fit, K)
+            doc[name] = {"skipped": "the fit's " + ", ".join(
+                f"{b} ({float(src[b]):.4g} deg)" for b in bound) + " on a bound of its "
+                "search, not material values: no loads computed from them",
+                "fit_at_bound": bound}
     Path(path).write_text(json.dumps(doc, indent=2) + "\n")
     return variants
 
@@ -487,15 +488,16 @@ def write_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float, 
 def draw_design_loads(ax: Any, variants: dict[str, DesignLoads]) -> None:
     """EN 1991-4 curves on a sigma_n [kPa] vs z [m] axes: filling dashed,
     discharge solid (fitted K), discharge with K from phi_i dotted."""
-    main = variants["fitted_K"]
-    c = "tab:green"
-    K = main.material.K
-    ax.plot(np.concatenate([main.p_nf, main.p_hf]) / 1e3,
-            np.concatenate([main.z_hopper, main.z_bin]), "--", color=c, lw=1,
-            label=f"EN 1991-4 filling (K = {K:.2f})")
-    ax.plot(np.concatenate([main.p_ne, main.p_he]) / 1e3,
-            np.concatenate([main.z_hopper, main.z_bin]), "-", color=c, lw=1.2,
-            label=f"EN 1991-4 discharge (K = {K:.2f})")
+    main = variants.get("fitted_K")
+    if main is not None:
+        c = "tab:green"
+        K = main.material.K
+        ax.plot(np.concatenate([main.p_nf, main.p_hf]) / 1e3,
+                np.concatenate([main.z_hopper, main.z_bin]), "--", color=c, lw=1,
+                label=f"EN 1991-4 filling (K = {K:.2f})")
+        ax.plot(np.concatenate([main.p_ne, main.p_he]) / 1e3,
+                np.concatenate([main.z_hopper, main.z_bin]), "-", color=c, lw=1.2,
+                label=f"EN 1991-4 discharge (K = {K:.2f})")
     alt = variants.get("K_from_phi")
     if alt is not None:
         ax.plot(np.concatenate([alt.p_ne, alt.p_he]) / 1e3,
