@@ -307,3 +307,17 @@ def test_function_objects_not_executed_every_step_are_refused(case_dir, name, co
         for key, value in control.items():
             cd["functions", name, key] = value
     _refused_before_the_first_step(case, message)
+
+
+def test_forces_patch_matching_no_patch_is_named(case_dir):
+    """A misspelt patch in a forces object's patches would leave that patch
+    out of the balance; the error names the name and the forces object's
+    dictionary (it said only that a patch was taken 0 times)."""
+    case = _column(case_dir, "typo", forceBalance=0.01)
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["functions", "forcesWalls", "patches"] = ["left", "rigth", "bottom"]
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    assert "patches: rigth matches no boundary patch of the mesh" in proc.stdout, \
+        proc.stdout[-1500:]
+    assert "system/controlDict.functions.forcesWalls" in proc.stdout

@@ -171,10 +171,21 @@ void Foam::functionObjects::runTimeControls::granularSteadyState::readForces()
         }
         forcesRho_ = rhoInf;
 
-        const labelHashSet patches
-        (
-            pbm.patchSet(fDict.get<wordReList>("patches"), false, true)
-        );
+        const wordReList patchNames(fDict.get<wordReList>("patches"));
+        // A name that matches no patch (a typo) would leave its patch out
+        // of the balance: named here, in the forces object's dictionary
+        for (const wordRe& patchName : patchNames)
+        {
+            if (pbm.patchSet(wordReList(1, patchName), false, true).empty())
+            {
+                FatalIOErrorInFunction(fDict)
+                    << "patches: " << patchName << " matches no boundary"
+                    << " patch of the mesh, which has " << flatOutput(pbm.names())
+                    << nl << "    in dictionary " << fDict.name() << nl
+                    << exit(FatalIOError);
+            }
+        }
+        const labelHashSet patches(pbm.patchSet(patchNames, false, true));
         for (const label patchi : patches)
         {
             ++count[patchi];
