@@ -488,3 +488,20 @@ def test_own_silo_results_report_wall_friction_both_ways(own_silo, tmp_path):
     assert fit["at_bound"] == []
     for png in ("wallNormalStress.png", "wallFriction.png", "flowField.png"):
         assert (out / png).stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("tool, code", [("granularfoam-check", 2),
+                                        ("granularfoam-results", 1),
+                                        ("granularfoam-fit", 1)])
+def test_silo_tools_on_a_flat_silo_point_to_its_own(tmp_path, tool, code):
+    """The flat-bottomed silo has a bin and a floor: the silo's tools said
+    "[Errno 2] No such file or directory: .../hopperWall.dat"; they now name
+    the case's kind and its own results tool."""
+    case = tmp_path / "flat"
+    case.mkdir()
+    (case / "geometry.json").write_text(json.dumps({"kind": "flatSilo", "geometry": {}}))
+    proc = subprocess.run([tool, str(case)], capture_output=True, text=True)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == code, out
+    assert "is a flat-bottomed silo" in out and "granularfoam.flatresults" in out, out
+    assert "Traceback" not in out

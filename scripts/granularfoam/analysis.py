@@ -33,7 +33,7 @@ from foamlib import FoamCase
 
 from . import age, checks, en1991
 from .case import (GEOMETRY_FILE, PARAMETERS_FILE, case_density, case_geometry, case_gravity,
-                   foam_file, read_case_parameters)
+                   foam_file, read_case_parameters, require_hopper_silo)
 from .checks import (FLUX_NOISE, mass_balance, negative_wall_stress, non_finite,
                      solver_log)
 from .foam import read_log
@@ -515,6 +515,7 @@ def results_main(argv: Sequence[str] | None = None) -> int:
     args = p.parse_args(argv)
     out = args.output_dir or args.case / "results"
     try:
+        require_hopper_silo(args.case, "granularfoam-results")
         r = case_results(args.case, out, args.time, None if args.fit_K else args.K,
                          render=not args.no_render, name=args.name,
                          check=not args.no_check)
@@ -555,6 +556,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="where to write fit.json and the PNGs (default: the case)")
     args = p.parse_args(argv)
     try:
+        require_hopper_silo(args.case, "granularfoam-fit")
         _, s = fit_case(args.case, args.name, args.time, args.rho, args.g,
                         None if args.fit_K else args.K, args.output_dir)
     except (FileNotFoundError, ValueError, RuntimeError) as e:

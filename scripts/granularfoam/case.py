@@ -471,6 +471,18 @@ def case_geometry(case: str | Path) -> SiloGeometry:
     return SiloGeometry.from_json(path)
 
 
+def require_hopper_silo(case: str | Path, tool: str) -> None:
+    """ValueError if the case is the flat-bottomed silo (geometry.json kind
+    flatSilo), whose walls are a bin and a floor, not a bin and a hopper:
+    its results have their own tool."""
+    import json
+    path = Path(case) / GEOMETRY_FILE
+    if path.is_file() and json.loads(path.read_text()).get("kind") == "flatSilo":
+        raise ValueError(f"{case} is a flat-bottomed silo ({path}: kind flatSilo), with "
+                         f"no hopper: {tool} reads a bin and a hopper; its results are "
+                         f"'python -m granularfoam.flatresults {case}'")
+
+
 def case_density(case: str | Path) -> float | None:
     """rho [kg/m3] from constant/transportProperties, or None if it has none."""
     path = Path(case) / "constant" / "transportProperties"

@@ -37,7 +37,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from foamlib import FoamCase, FoamFile
 
-from .case import case_density, case_geometry, case_gravity, resolve_parameter
+from .case import (case_density, case_geometry, case_gravity, require_hopper_silo,
+                   resolve_parameter)
 from .flowfield import read_flow_field
 from .foam import EnvironmentMissing, read_log, require
 from .results import TOP_CORNER, read_history, read_wall_profile
@@ -466,6 +467,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     log = args.log or solver_log(args.case)
     try:
+        require_hopper_silo(args.case, prog)
         result = {"checks": verdicts(args.case, log), **check_silo(args.case, log)}
     except (FileNotFoundError, ValueError, KeyError, EnvironmentMissing,
             subprocess.CalledProcessError) as e:
