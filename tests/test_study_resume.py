@@ -95,3 +95,25 @@ def test_killed_sweep_resumes_without_redoing_finished_cases(tmp_path):
         a = np.asarray(FoamCase(second)["3"][field].internal_field, dtype=float)
         b = np.asarray(FoamCase(ref)["3"][field].internal_field, dtype=float)
         assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max(), field
+
+
+def test_ctrl_c_says_interrupted_not_failed(tmp_path):
+    """Ctrl-C (SIGINT to the study's process group) while the first case
+    runs: exit 130 and "interrupted ... resumes", not "FAILED" and a
+    Python traceback."""
+    work, out = tmp_path / "work", tmp_path / "out"
+    cases = work / "coarse"
+    proc = _study(work, out, start_new_session=True)
+    t0 = time.monotonic()
+    try:
+        while not (cases / FIRST / "0.5").is_dir():
+            assert proc.poll() is None, proc.stdout.read()
+            assert time.monotonic() - t0 < 600, "the first case did not get there"
+            time.sleep(0.2)
+    finally:
+        os.killpg(proc.pid, signal.SIGINT)
+    text, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, text
+    assert f"  {FIRST}: interrupted (signal 2); the same command resumes it" in text
+    assert "granularfoam-study: interrupted; the finished cases are kept" in text
+    assert "FAILED" not in text and "Traceback" not in text, text

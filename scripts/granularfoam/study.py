@@ -775,8 +775,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             rows = [f"{it.study}={it.value:g}" for it in plan.items if it.case == v.name]
             print(f"  {v.name:<32} {', '.join(rows)}")
         return 0
-    analyses = run_study(plan, args.workdir, output, args.jobs, args.np_ranks,
-                         args.interval, run=not args.no_run, reanalyse=args.reanalyse)
+    try:
+        analyses = run_study(plan, args.workdir, output, args.jobs, args.np_ranks,
+                             args.interval, run=not args.no_run, reanalyse=args.reanalyse)
+    except KeyboardInterrupt:
+        print("\ngranularfoam-study: interrupted; the finished cases are kept, and the "
+              "same command resumes the others", file=sys.stderr)
+        return 130
     failed = [n for n, a in analyses.items() if isinstance(a, BaseException)]
     if failed:
         print(f"granularfoam-study: {len(failed)} case(s) failed or unfinished: "

@@ -390,6 +390,9 @@ def run_variant(v: Variant, workdir: str | Path, np_ranks: int = 1,
                 except subprocess.TimeoutExpired:
                     if progress:
                         progress(watcher.update())
+        if proc.returncode < 0:                 # killed by a signal (Ctrl-C, kill)
+            raise CaseInterrupted(f"{v.name}: interrupted (signal {-proc.returncode}); "
+                                  "the same command resumes it")
         if proc.returncode != 0 or not is_finished(case):
             raise RuntimeError(f"{v.name}: ./Allrun failed (exit {proc.returncode}); "
                                f"see {case}/log.*")
@@ -470,6 +473,11 @@ class SweepProgress:
         self.stream.flush()
 
 
+class CaseInterrupted(RuntimeError):
+    """A case's Allrun killed by a signal (Ctrl-C, kill): its finished writes
+    are kept, and running the sweep or study again resumes it."""
+
+
 def run_variants(variants: Sequence[Variant], workdir: str | Path, jobs: int = 2,
                  np_ranks: int = 1, interval: float = 30.0,
                  stream: TextIO | None = None) -> dict[str, Path | BaseException]:
@@ -486,6 +494,10 @@ def run_variants(variants: Sequence[Variant], workdir: str | Path, jobs: int = 2
         try:
             results[v.name] = run_variant(v, workdir, np_ranks, show.update, show.say)
             show.finish(v.name, True)
+        except CaseInterrupted as e:          # not a failure: resumable
+            results[v.name] = e
+            show.say(f"  {e}")
+            show.finish(v.name, False)
         except Exception as e:                # reported, the others go on
             results[v.name] = e
             show.say(f"  {v.name}: FAILED: {e}")
