@@ -34,7 +34,7 @@ from foamlib import FoamCase
 from . import age, checks, en1991
 from .case import (GEOMETRY_FILE, PARAMETERS_FILE, case_density, case_geometry, case_gravity,
                    foam_file, read_case_parameters, require_hopper_silo)
-from .checks import (FLUX_NOISE, mass_balance, negative_wall_stress, non_finite,
+from .checks import (discharge_problem, mass_balance, negative_wall_stress, non_finite,
                      solver_log)
 from .foam import read_log
 from .fits import (JANSSEN_PHI_W_BOUNDS, WALKER_F_BOUNDS, WALKER_PHI_BOUNDS, SiloFit, at_bound,
@@ -245,15 +245,9 @@ def refuse_bad_run(case: str | Path, time: str | None = None) -> None:
         mb = mass_balance(case)
     except (FileNotFoundError, ValueError):
         return
-    if mb["outflow"] < -FLUX_NOISE or mb["inflow"] < -FLUX_NOISE:
-        raise ValueError(
-            f"{case}: the discharge is reversed ({mb['outflow']:.4g} m3/s out of the "
-            f"outlet, {mb['inflow']:.4g} m3/s in at the top): no results written; are "
-            "Uoutlet and Utop (0 0 -v)? (granularfoam-check)")
-    if not mb["outflow"] > FLUX_NOISE:
-        raise ValueError(
-            f"{case}: nothing leaves the outlet ({mb['outflow']:.4g} m3/s): not a "
-            "discharging silo, no results written (granularfoam-check)")
+    problem = discharge_problem(mb)
+    if problem:
+        raise ValueError(f"{case}: {problem}: no results written (granularfoam-check)")
 
 
 def case_results(case: str | Path, output_dir: str | Path, time: str | None = None,

@@ -158,6 +158,21 @@ def mass_balance(case: str | Path) -> dict[str, float]:
             "residual": (out + top) / max(abs(out), 1e-300)}
 
 
+def discharge_problem(mb: Mapping[str, float]) -> str | None:
+    """Why the fluxes of :func:`mass_balance` are not a silo's discharge
+    (reversed: material in at the outlet or out at the top; or nothing out),
+    or None."""
+    if mb["outflow"] < -FLUX_NOISE or mb["inflow"] < -FLUX_NOISE:
+        return (f"the flow is reversed: {mb['outflow']:.4g} m3/s out of the outlet, "
+                f"{mb['inflow']:.4g} m3/s in at the top (postProcessing/fluxOutlet, "
+                "fluxTop); are Uoutlet and Utop (0 0 -v)?")
+    if not mb["outflow"] > FLUX_NOISE:
+        return (f"nothing leaves the outlet ({mb['outflow']:.4g} m3/s, "
+                "postProcessing/fluxOutlet): not a discharging silo; "
+                "Uoutlet = (0 0 -vout) needs vout > 0")
+    return None
+
+
 def _cell_centres(case: Path, time: str) -> np.ndarray:
     c = FoamCase(case)
     if not (case / time / "C").exists():
@@ -394,18 +409,11 @@ def verdicts(case: str | Path, log: str = SOLVER_LOG,
                         "message": "not computed: the fields are not finite"})
         return out
     mb = mass_balance(case)
-    reversed_ = mb["outflow"] < -FLUX_NOISE or mb["inflow"] < -FLUX_NOISE
-    ok = mb["outflow"] > FLUX_NOISE and not reversed_
-    out.append({"check": "discharge", "passed": bool(ok),
+    problem = discharge_problem(mb)
+    out.append({"check": "discharge", "passed": problem is None,
                 "message": (f"the outlet is an outflow ({mb['outflow']:.4g} m3/s) and the "
-                            f"top an inflow ({mb['inflow']:.4g} m3/s)" if ok else
-                            f"the flow is reversed: {mb['outflow']:.4g} m3/s out of the "
-                            f"outlet, {mb['inflow']:.4g} m3/s in at the top "
-                            "(postProcessing/fluxOutlet, fluxTop); are Uoutlet and Utop "
-                            "(0 0 -v)?" if reversed_ else
-                            f"nothing leaves the outlet ({mb['outflow']:.4g} m3/s, "
-                            "postProcessing/fluxOutlet): not a discharging silo; "
-                            "Uoutlet = (0 0 -vout) needs vout > 0")})
+                            f"top an inflow ({mb['inflow']:.4g} m3/s)" if problem is None
+                            else problem)})
     fb = force_balance(case)
     ok = bool(np.isfinite(fb["residual"]) and abs(fb["residual"]) <= tolerance)
     out.append({"check": "force_balance", "passed": ok,
