@@ -341,13 +341,19 @@ def k_from_phi(phi_i: float) -> float:
     return 1.1 * (1.0 - math.sin(math.radians(phi_i)))
 
 
+def _angles_source(fit: dict[str, Any], K: float | None) -> dict[str, Any]:
+    """The fit whose angles (and, for K None, K) a material takes: the K-free
+    fit's if K is None and fit.json has one, else fit.json's own."""
+    return fit.get("K_free", fit) if K is None else fit
+
+
 def material_from_fit(fit: dict[str, Any], rho: float, g: float, K: float | None = None,
                       C_op: float | None = None) -> Material:
     """EN 1991-4 material from a fit.json: mu = tan(phi_w bin), mu_h = tan(phi_w
     hopper), phi_i = phi (Walker), gamma = rho g.  K None: the K-free fit's
     K with that fit's angles (a consistent set) if fit.json has one, else
     fit.json's own K and angles; K given: fit.json's angles with it."""
-    src = fit.get("K_free", fit) if K is None else fit
+    src = _angles_source(fit, K)
     K = float(src["K"]) if K is None else K
     return Material(gamma=rho * g, K=K, mu=math.tan(math.radians(src["phi_w_bin"])),
                     mu_h=math.tan(math.radians(src["phi_w_hopper"])),
@@ -411,8 +417,7 @@ def fit_at_bound(fit: dict[str, Any], K: float | None = None) -> list[str]:
     K None, if fit.json has one, else fit.json's own) that are on a bound of
     the fits' search (:func:`granularfoam.fits.at_bound`): not material
     values."""
-    src = fit.get("K_free", fit) if K is None else fit
-    return at_bound(src)
+    return at_bound(_angles_source(fit, K))
 
 
 def case_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float,
@@ -475,8 +480,8 @@ def write_design_loads(fit: dict[str, Any], geometry: SiloGeometry, rho: float, 
                                               profile.patch)
     for name, K in (("fitted_K", None), ("K_from_phi", 0.0)):
         if name not in variants:
-            src = fit.get("K_free", fit) if K is None else fit
-            bound = fit_at_bound(fit, K)
+            src = _angles_source(fit, K)
+            bound = at_bound(src)
             doc[name] = {"skipped": "the fit's " + ", ".join(
                 f"{b} ({float(src[b]):.4g} deg)" for b in bound) + " on a bound of its "
                 "search, not material values: no loads computed from them",
