@@ -298,11 +298,9 @@ def _vectors(bc: dict[str, Any], params: dict[str, Any], where: str
             pass
 
 
-def check_flow_directions(case: str | Path) -> dict[str, float]:
-    """The largest normal velocity U.n [m/s] imposed on the outlet and the top
-    (n outward); PreflightError if the outlet's is an inflow (U.n < 0) or
-    the top's an outflow (U.n > 0)."""
-    case = Path(case)
+def _flow_conditions(case: Path) -> tuple[Path, Path, dict[str, Any], dict[str, dict]]:
+    """0/U (else 0.orig/U), caseParameters, its values, and the boundary
+    conditions of the FLOW_PATCHES that 0/U has, as dictionaries."""
     path = case / "0" / "U"
     if not path.is_file():
         path = case / "0.orig" / "U"
@@ -312,13 +310,26 @@ def check_flow_directions(case: str | Path) -> dict[str, float]:
     params = ({k: v for k, v in FoamFile(pfile).as_dict().items()}
               if pfile.is_file() else {})
     boundary = FoamFile(path)["boundaryField"]
+    conditions = {}
+    for patch in FLOW_PATCHES:
+        if patch in boundary:
+            bc = boundary[patch]
+            conditions[patch] = bc.as_dict() if hasattr(bc, "as_dict") else dict(bc)
+    return path, pfile, params, conditions
+
+
+def check_flow_directions(case: str | Path) -> dict[str, float]:
+    """The largest normal velocity U.n [m/s] imposed on the outlet and the top
+    (n outward); PreflightError if the outlet's is an inflow (U.n < 0) or
+    the top's an outflow (U.n > 0)."""
+    case = Path(case)
+    path, pfile, params, conditions = _flow_conditions(case)
     normals = patch_normals(case)
     out: dict[str, float] = {}
     for patch, want in FLOW_PATCHES.items():
-        if patch not in boundary or patch not in normals:
+        if patch not in conditions or patch not in normals:
             continue
-        bc = boundary[patch]
-        bc = bc.as_dict() if hasattr(bc, "as_dict") else dict(bc)
+        bc = conditions[patch]
         n = normals[patch]
         where = f"{path}: boundaryField.{patch}"
         worst = 0.0
@@ -349,23 +360,15 @@ def check_discharge(case: str | Path) -> dict[str, float]:
     Nothing is checked without a mesh or for a top velocity that is not a
     plain value (a Function1 of its own)."""
     case = Path(case)
-    path = case / "0" / "U"
-    if not path.is_file():
-        path = case / "0.orig" / "U"
-    pfile = case / PARAMETERS_FILE
-    params = ({k: v for k, v in FoamFile(pfile).as_dict().items()}
-              if pfile.is_file() else {})
-    boundary = FoamFile(path)["boundaryField"]
+    path, pfile, params, conditions = _flow_conditions(case)
     areas = patch_areas(case)
     normals = patch_normals(case)
-    if "outlet" not in areas or "outlet" not in boundary:
+    if "outlet" not in areas or "outlet" not in conditions:
         return {}
     flux: dict[str, float] = {}
-    for patch in FLOW_PATCHES:
-        if patch not in boundary or patch not in areas:
+    for patch, bc in conditions.items():
+        if patch not in areas:
             continue
-        bc = boundary[patch]
-        bc = bc.as_dict() if hasattr(bc, "as_dict") else dict(bc)
         where = f"{path}: boundaryField.{patch}"
         kind = bc.get("type")
         if patch == "outlet" and kind not in PRESCRIBED:
