@@ -149,6 +149,7 @@ def test_unbalanced_forces_never_pass_and_fail_at_the_end_time(case_dir):
     assert "the run ended at t = 40 without the steady state (last check: " \
         "sigma_n changed by" in fatal
     assert "failAtEnd no" in fatal
+    assert "Raise endTime in system/controlDict" in fatal
     assert "system/controlDict.functions.steadyState.conditions.steady" in fatal
 
     with FoamFile(case / "system" / "controlDict") as cd:
@@ -156,6 +157,20 @@ def test_unbalanced_forces_never_pass_and_fail_at_the_end_time(case_dir):
     out = _run(case)
     assert "steady state reached" not in out
     assert "the run ended at t = 40 without the steady state" in out
+
+
+def test_end_before_the_first_check_says_when_the_checks_begin(case_dir):
+    """endTime before ``after`` (a run shorter than the outlet's ramp): no
+    check is ever made.  The error says when the checks begin and that the
+    run has to go on, not only how to silence it."""
+    case = _column(case_dir, "short", end_time=5, after=8)
+    proc = foam("granularPimpleFoam", case, check=False)
+    assert proc.returncode != 0
+    fatal = proc.stdout[proc.stdout.index("FOAM FATAL IO ERROR"):]
+    assert "the run ended at t = 5 without the steady state (no check: the " \
+        "checks begin at t = 8 (after) and come every 1 s (interval))" in fatal
+    assert "Raise endTime in system/controlDict" in fatal
+    assert "startFrom latestTime" in fatal
 
 
 def test_negative_wall_stress_never_passes(case_dir):

@@ -346,12 +346,26 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::notSteady()
 
     if (failAtEnd_)
     {
+        // What to do next: run on (the results so far are not steady);
+        // failAtEnd no only turns this error into a run that ends unsteady
+        OStringStream why;
+        if (lastCheck_.empty())
+        {
+            why << "no check: the checks begin at t = " << after_
+                << " (after) and come every " << interval_ << " s (interval)";
+        }
+        else
+        {
+            why << "last check: " << lastCheck_.c_str();
+        }
         FatalIOErrorInFunction(dict_)
             << type() << " " << name() << ": the run ended at t = "
             << time.timeName() << " without the steady state ("
-            << (lastCheck_.empty() ? "no check" : "last check: ")
-            << lastCheck_.c_str() << ").  Set failAtEnd no to allow it."
-            << exit(FatalIOError);
+            << why.str().c_str() << ").  Its results are not those of a"
+            << " steady discharge.  Raise endTime in system/controlDict and"
+            << " run on from the last write (startFrom latestTime); with"
+            << " failAtEnd no such a run ends without this error, still"
+            << " not steady." << exit(FatalIOError);
     }
 
     Info<< type() << " " << name() << ": the run ended at t = "
