@@ -120,6 +120,27 @@ def test_top_inflow_not_matching_the_outlet_is_refused(case):
              "outflow", "give Utop = Uoutlet A_outlet/A_top, on this mesh (0 0 -0.003125)")
 
 
+def test_top_inflow_it_cannot_compare_is_said(case):
+    """A top velocity given by a Function1 of its own (here a sine) cannot be
+    compared with the outflow before the run: the pre-flight says so, also
+    with --quiet, and does not claim that the fluxes agree."""
+    with FoamFile(case / "0" / "U") as f:
+        f["boundaryField", "top", "normalVelocity", "uniformValue"] = {
+            "type": "sine", "frequency": 0.01, "amplitude": 0.1,
+            "scale": "$Utop", "level": "$Utop"}
+    for quiet in ([], ["--quiet"]):
+        proc = subprocess.run(["granularfoam-check", "--before-run", *quiet, "."],
+                              cwd=case, capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        assert "warning: " in proc.stderr and "boundaryField.top: type " \
+            "fixedNormalInletOutletVelocity" in proc.stderr, proc.stderr
+        assert "the top's inflow is not compared with the outlet's outflow" in proc.stderr
+        assert "top inflow of the same flux" not in proc.stdout
+    proc = subprocess.run(["granularfoam-check", "--before-run", "."], cwd=case,
+                          capture_output=True, text=True, timeout=120)
+    assert "(the top's inflow not checked)" in proc.stdout, proc.stdout
+
+
 @pytest.mark.parametrize("outlet, words", [
     ("noSlip", ("0/U: boundaryField.outlet", "type noSlip prescribes no discharge")),
     ("zeroGradient", ("type zeroGradient prescribes no discharge",)),

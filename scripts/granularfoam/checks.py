@@ -463,15 +463,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.before_run:
         from .preflight import PreflightError, preflight
         try:
-            preflight(args.case)
+            report = preflight(args.case)
         except (PreflightError, FileNotFoundError) as e:
             # the case's own name when run in it (Allrun: '.')
             name = args.case.resolve().name if str(args.case) == "." else args.case
             print(f"{prog}: {name} must not be run: {e}", file=sys.stderr)
             return 1
+        # what could not be checked is said even with --quiet
+        unchecked = report["discharge"].get("unchecked")
+        if unchecked:
+            print(f"{prog}: warning: {unchecked}", file=sys.stderr)
         if not args.quiet:
+            flux = ("outlet outflow" + (" (the top's inflow not checked)" if unchecked
+                                        else " and top inflow of the same flux"))
             print(f"{prog}: {args.case}: pre-flight checks passed (constant/hRef, "
-                  "caseParameters keywords, outlet outflow and top inflow of the same flux)")
+                  f"caseParameters keywords, {flux})")
         return 0
     log = args.log or solver_log(args.case)
     try:

@@ -352,13 +352,14 @@ def check_flow_directions(case: str | Path) -> dict[str, float]:
     return out
 
 
-def check_discharge(case: str | Path) -> dict[str, float]:
+def check_discharge(case: str | Path) -> dict[str, Any]:
     """The volume fluxes [m3/s, of the mesh] that 0/U prescribes at the end of
     its ramp: {'outflow', 'inflow'}.  PreflightError if the outlet's
     condition prescribes no velocity or no outflow, or if the top's inflow
     differs from the outflow by more than DISCHARGE_TOLERANCE of it.
-    Nothing is checked without a mesh or for a top velocity that is not a
-    plain value (a Function1 of its own)."""
+    Nothing is checked without a mesh.  A top velocity that is not a plain
+    value or table (a Function1 of its own) cannot be compared: then
+    'unchecked' says so, and granularfoam-check --before-run prints it."""
     case = Path(case)
     path, pfile, params, conditions = _flow_conditions(case)
     areas = patch_areas(case)
@@ -389,7 +390,13 @@ def check_discharge(case: str | Path) -> dict[str, float]:
         raise PreflightError(
             f"{path}: boundaryField.outlet: the velocity lets nothing out of the "
             f"silo{via}: a discharging silo needs Uoutlet = (0 0 -vout) with vout > 0")
-    result = {"outflow": out}
+    result: dict[str, Any] = {"outflow": out}
+    if "top" in conditions and "top" in areas and "top" not in flux:
+        result["unchecked"] = (
+            f"{path}: boundaryField.top: type {conditions['top'].get('type')}: its "
+            "velocity is not a value or a table, so the top's inflow is not compared "
+            "with the outlet's outflow; they must carry the same flux (Utop = Uoutlet "
+            "A_outlet/A_top)")
     if "top" in flux:
         inflow = -flux["top"]
         result["inflow"] = inflow
