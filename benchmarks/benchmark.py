@@ -16,6 +16,10 @@ One run measures, on one mesh (default: standard):
    so that the ratio is the cost of the physics, not of page faults, and
    both solve p to its Final settings in every outer corrector, as v1912's
    pimpleFoam does (PIMPLE ``finalSolverOnLastOuter``, if set, is removed).
+   In each round a third run, pimpleFoam built from the OpenFOAM source
+   with the project's wmake rules (``pimpleFoamSameBuild``), gives the
+   ratio without the compilers' difference (Debian builds at -O3, the
+   project at -O2): the table's line under overhead_ratio.
 2. ``speedup_to_steady``: solver wall time from rest to the steady state of
    granularSteadyState's criterion with the plain baseline (one run at a
    fixed dt at Courant number 0.5, ``nOuterCorrectors 1``, everything else the
@@ -511,6 +515,53 @@ def newtonian_case(granular: str | Path, time: str, dest: str | Path,
     data = (src / "p_rgh").read_bytes()
     data = re.sub(rb"(\bobject\s+)p_rgh(\s*;)", rb"\1p\2", data, count=1)
     (out / "p").write_bytes(data)
+    return dest
+
+
+#: pimpleFoam built from the v1912 source with the project's wmake rules
+SAME_BUILD_SOLVER = "pimpleFoamSameBuild"
+
+
+def build_same_rules_newtonian(workdir: str | Path) -> tuple[Path | None, str]:
+    """pimpleFoam compiled from the OpenFOAM source that ./Allsetup unpacks
+    ($WM_PROJECT_DIR/applications/solvers/incompressible/pimpleFoam) with the
+    wmake rules granularPimpleFoam is built with, into WORKDIR/build/bin as
+    SAME_BUILD_SOLVER: Debian's pimpleFoam is an -O3 build, the project's
+    code is built at -O2 (docs/performance.md), and the ratio against this
+    one is the physics' alone.  (its bin folder, or None, and why not)."""
+    project = os.environ.get("WM_PROJECT_DIR")
+    src = Path(project or "") / "applications" / "solvers" / "incompressible" / "pimpleFoam"
+    if not project or not (src / "pimpleFoam.C").is_file():
+        return None, f"no pimpleFoam source in {src}"
+    build = Path(workdir).resolve() / "build" / "pimpleFoam"
+    bindir = build.parent / "bin"
+    exe = bindir / SAME_BUILD_SOLVER
+    if exe.is_file():
+        return bindir, "built before"
+    if build.exists():
+        shutil.rmtree(build)
+    build.mkdir(parents=True)
+    bindir.mkdir(parents=True, exist_ok=True)
+    for f in src.iterdir():
+        if f.is_file():
+            shutil.copy2(f, build / f.name)
+    shutil.copytree(src / "Make", build / "Make")
+    (build / "Make" / "files").write_text(f"pimpleFoam.C\n\nEXE = {exe}\n")
+    proc = subprocess.run(["wmake"], cwd=build, capture_output=True, text=True)
+    (build / "log.wmake").write_text(proc.stdout + proc.stderr)
+    if proc.returncode != 0 or not exe.is_file():
+        return None, f"wmake failed (see {build / 'log.wmake'})"
+    return bindir, "built"
+
+
+def same_build_case(newtonian: str | Path, dest: str | Path) -> Path:
+    """A copy of :func:`newtonian_case`'s case that runs SAME_BUILD_SOLVER."""
+    newtonian, dest = Path(newtonian), Path(dest)
+    if dest.exists():
+        shutil.rmtree(dest)
+    shutil.copytree(newtonian, dest, ignore=shutil.ignore_patterns("log.*"))
+    with FoamFile(dest / "system" / "controlDict") as f:
+        f["application"] = SAME_BUILD_SOLVER
     return dest
 
 
@@ -1238,7 +1289,15 @@ class Benchmark:
                    f"steps, {n_outer} outer correctors, mean nu = {nu:.4g} m2/s")
         # The machine's speed drifts by tens of per cent over minutes: the two
         # solvers take turns, and the ratio is the median of the rounds' ratios
+        # pimpleFoam built as granularPimpleFoam is: the same rounds, beside
+        bindir, built = build_same_rules_newtonian(self.workdir)
+        self.r.say(f"  {SAME_BUILD_SOLVER} (the project's wmake rules): {built}")
+        s_case = same_build_case(n_case, base / "overhead-pimpleFoamSameBuild") \
+            if bindir else None
+        s_env = {**SAME_ALLOCATOR, "PATH": f"{bindir}{os.pathsep}{os.environ['PATH']}"} \
+            if bindir else None
         rounds: list[tuple[StepCost, StepCost, float]] = []
+        same: list[tuple[StepCost, StepCost, float]] = []
         for k in range(self.s.overhead_rounds):
             tag = f", round {k + 1}/{self.s.overhead_rounds}"
             g = measure_steps(g_case, self.s.skip_steps, f"{SOLVER}, {self.s.mesh}{tag}",
@@ -1247,6 +1306,11 @@ class Benchmark:
                               f"{NEWTONIAN_SOLVER} (nu {nu:.3g}), {self.s.mesh}{tag}",
                               self.r, self.workdir, SAME_ALLOCATOR)
             rounds.append((g, n, ratio(g.seconds_per_step, n.seconds_per_step)))
+            if s_case is not None and s_env is not None:
+                m = measure_steps(s_case, self.s.skip_steps,
+                                  f"{SAME_BUILD_SOLVER}, {self.s.mesh}{tag}",
+                                  self.r, self.workdir, s_env)
+                same.append((g, m, ratio(g.seconds_per_step, m.seconds_per_step)))
         g, n, value = median_round(rounds)
         cells = cell_count(g_case)
         out = {"value": value,
@@ -1257,7 +1321,8 @@ class Benchmark:
                "tutorial_finalSolverOnLastOuter": final_on_last_outer,
                "rounds": [{"granular": a.seconds_per_step, "newtonian": b.seconds_per_step,
                            "ratio": r} for a, b, r in rounds],
-               "granular": g.to_json(), "newtonian": n.to_json()}
+               "granular": g.to_json(), "newtonian": n.to_json(),
+               "same_build": _same_build_result(same, built)}
         self.result["overhead"] = out
         self.save()
         return out
@@ -1326,6 +1391,17 @@ class Benchmark:
         self.result["summary"] = summary(self.result)
         self.save()
         return self.result
+
+
+def _same_build_result(same: Sequence[tuple[StepCost, StepCost, float]], built: str
+                       ) -> dict[str, Any]:
+    """The overhead against SAME_BUILD_SOLVER: its median round, or why not."""
+    if not same:
+        return {"value": math.nan, "note": built}
+    _, m, value = median_round(same)
+    return {"value": value, "newtonian": m.to_json(),
+            "rounds": [{"granular": a.seconds_per_step, "newtonian": b.seconds_per_step,
+                        "ratio": r} for a, b, r in same]}
 
 
 def summary(result: dict[str, Any]) -> dict[str, Any]:
@@ -1428,6 +1504,14 @@ def format_table(result: dict[str, Any]) -> str:
             f"{_f(r['granular'], '.4g')} / {_f(r['newtonian'], '.4g')} = "
             f"{_f(r['ratio'], '.3g')}" for r in o["rounds"]) + "; the median round above")
     lines.append(f"   overhead_ratio = {_f((o or {}).get('value'))}")
+    sb = (o or {}).get("same_build")
+    if sb and sb.get("rounds"):
+        lines.append(f"   against {SAME_BUILD_SOLVER} (pimpleFoam built with the project's "
+                     "rules), rounds: " + ", ".join(
+                         f"{_f(r['ratio'], '.3g')}" for r in sb["rounds"])
+                     + f"; median {_f(sb.get('value'))}")
+    elif sb:
+        lines.append(f"   against {SAME_BUILD_SOLVER}: not measured ({sb.get('note')})")
 
     lines.append("")
     lines.append("2. time to steady, 1 rank (solver wall time)")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
 import re
 import shutil
 import subprocess
@@ -462,10 +463,49 @@ def test_overhead_runs_both_solvers_with_the_solvers_allocator(tmp_path, monkeyp
                            iterations={}, error=None, case=case.name)
 
     monkeypatch.setattr(bm, "measure_steps", measured)
+    monkeypatch.setattr(bm, "build_same_rules_newtonian",
+                        lambda workdir: (None, "wmake failed (see log.wmake)"))
     out = bench.overhead()
     assert out["value"] == 1.0 and out["allocator_env"] == bm.SAME_ALLOCATOR
     assert stock == [tmp_path / "g"] and out["tutorial_finalSolverOnLastOuter"] is True
     assert envs == [("g", bm.SAME_ALLOCATOR), ("n", bm.SAME_ALLOCATOR)] * 2
+    assert math.isnan(out["same_build"]["value"])
+    assert "not measured (wmake failed" in bm.format_table({"mesh": "coarse",
+                                                            "overhead": out})
+
+    # with pimpleFoam built by the project's rules: a third run in every
+    # round, with its bin folder first on PATH and the same allocator
+    bindir = tmp_path / "bin"
+    monkeypatch.setattr(bm, "build_same_rules_newtonian", lambda workdir: (bindir, "built"))
+    monkeypatch.setattr(bm, "same_build_case", lambda n, dest: tmp_path / "s")
+    envs.clear()
+    out = bench.overhead()
+    assert [name for name, _ in envs] == ["g", "n", "s"] * 2
+    env = envs[2][1]
+    assert env["PATH"].split(os.pathsep)[0] == str(bindir)
+    assert {k: env[k] for k in bm.SAME_ALLOCATOR} == bm.SAME_ALLOCATOR
+    assert out["same_build"]["value"] == 1.0 and len(out["same_build"]["rounds"]) == 2
+    assert "against pimpleFoamSameBuild (pimpleFoam built with the project's rules), " \
+        "rounds: 1, 1; median 1" in bm.format_table({"mesh": "coarse", "overhead": out})
+
+
+def test_same_build_case_runs_the_same_build_solver(tmp_path, monkeypatch):
+    """A copy of the pimpleFoam case, without its logs, whose application is
+    the pimpleFoam built with the project's rules; without the OpenFOAM
+    source the build says why it cannot be made."""
+    n = tmp_path / "n"
+    (n / "system").mkdir(parents=True)
+    (n / "system" / "controlDict").write_text(
+        "FoamFile { format ascii; class dictionary; object controlDict; }\n"
+        "application pimpleFoam;\n")
+    (n / "log.pimpleFoam").write_text("old\n")
+    s = bm.same_build_case(n, tmp_path / "s")
+    assert FoamFile(s / "system" / "controlDict")["application"] == bm.SAME_BUILD_SOLVER
+    assert not (s / "log.pimpleFoam").exists()
+    assert FoamFile(n / "system" / "controlDict")["application"] == "pimpleFoam"
+    monkeypatch.setenv("WM_PROJECT_DIR", str(tmp_path / "nowhere"))
+    bindir, why = bm.build_same_rules_newtonian(tmp_path / "work")
+    assert bindir is None and why.startswith("no pimpleFoam source in ")
 
 
 def test_stock_pressure_solves_removes_the_tutorials_switch(tmp_path):
