@@ -168,7 +168,7 @@ def test_end_before_the_first_check_says_when_the_checks_begin(case_dir):
     assert proc.returncode != 0
     fatal = proc.stdout[proc.stdout.index("FOAM FATAL IO ERROR"):]
     assert "the run ended at t = 5 without the steady state (no check: the " \
-        "checks begin at t = 8 (after) and come every 1 s (interval))" in fatal
+        "checks begin at t = 8 (after) and come every 1 (interval))" in fatal
     assert "Raise endTime in system/controlDict" in fatal
     assert "startFrom latestTime" in fatal
 

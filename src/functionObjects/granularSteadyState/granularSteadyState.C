@@ -352,7 +352,7 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::notSteady()
         if (lastCheck_.empty())
         {
             why << "no check: the checks begin at t = " << after_
-                << " (after) and come every " << interval_ << " s (interval)";
+                << " (after) and come every " << interval_ << " (interval)";
         }
         else
         {
