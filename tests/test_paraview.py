@@ -50,7 +50,7 @@ def silo(tmp_path_factory):
 def results(silo, tmp_path_factory):
     """The results step, once (one pvbatch run for the tests below)."""
     out = tmp_path_factory.mktemp("results") / "results"
-    return out, case_results(silo, out)
+    return out, case_results(silo, out, time=f"{END:g}")     # a short run: not steady
 
 
 def check_png(path, min_colours=20):
@@ -129,6 +129,12 @@ def test_results_command_line_without_images(silo, tmp_path):
     out = tmp_path / "res"
     proc = subprocess.run(["granularfoam-results", str(silo), "--output-dir", str(out),
                            "--no-render"], capture_output=True, text=True)
+    # a short run, not steady: its latest write is not taken as a result
+    assert proc.returncode == 1 and "without the steady state" in proc.stderr, proc.stderr
+    assert not out.exists()
+    proc = subprocess.run(["granularfoam-results", str(silo), "--output-dir", str(out),
+                           "--no-render", "--time", f"{END:g}"],
+                          capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "ParaView images skipped" in proc.stdout
     for name in ("fit.json", "wallNormalStress.png", "wallFriction.png", "flowField.png",

@@ -120,6 +120,18 @@ def test_top_inflow_not_matching_the_outlet_is_refused(case):
              "outflow", "give Utop = Uoutlet A_outlet/A_top, on this mesh (0 0 -0.003125)")
 
 
+def test_misspelt_pimple_keyword_is_refused(case):
+    """nOuterCorrector for nOuterCorrectors: OpenFOAM ignores it and runs one
+    outer corrector per step; the run went to endTime 3000 and then
+    reported only that it was not steady."""
+    with FoamFile(case / "system" / "fvSolution") as f:
+        n = f["PIMPLE", "nOuterCorrectors"]
+        del f["PIMPLE", "nOuterCorrectors"]
+        f["PIMPLE", "nOuterCorrector"] = n
+    _refused(case, "system/fvSolution: PIMPLE: unknown keyword 'nOuterCorrector'; "
+             "did you mean 'nOuterCorrectors'?")
+
+
 def test_top_inflow_it_cannot_compare_is_said(case):
     """A top velocity given by a Function1 of its own (here a sine) cannot be
     compared with the outflow before the run: the pre-flight says so, also
@@ -458,6 +470,40 @@ def test_check_fails_when_nothing_leaves_the_outlet(own_silo, tmp_path):
                          capture_output=True, text=True)
     assert res.returncode == 1 and "nothing leaves the outlet" in res.stderr, res.stderr
     assert not (tmp_path / "res").exists()
+
+
+def test_results_refuse_a_run_that_is_not_steady_or_not_axisymmetric(own_silo, tmp_path):
+    """A killed run (its log cut before the steady state) and the 3-D
+    eccentric silo get no results from the axisymmetric results step: a
+    killed run's latest write looked like a result (fits close to the
+    steady ones), and the 3-D silo's figures were of a concentric silo."""
+    case = tmp_path / "killed"
+    shutil.copytree(own_silo, case, symlinks=True)
+    for name in ("log.granularPimpleFoam", "log.granularPimpleFoam.run"):
+        log = case / name
+        if log.is_file():
+            text = log.read_text()
+            log.write_text(text[:text.index("steady state reached")].rsplit("\nTime = ", 1)[0])
+    res = subprocess.run(["granularfoam-results", str(case), "--output-dir",
+                          str(tmp_path / "res"), "--no-render"],
+                         capture_output=True, text=True)
+    assert res.returncode == 1, res.stdout + res.stderr
+    assert "stopped (killed or still running) at t = " in res.stderr
+    assert "without the steady state" in res.stderr and "--time T" in res.stderr
+    assert not (tmp_path / "res").exists()
+
+    case3 = tmp_path / "silo3D"
+    shutil.copytree(own_silo, case3, symlinks=True)
+    geo = json.loads((case3 / "geometry.json").read_text())
+    (case3 / "geometry.json").write_text(json.dumps({**geo, "kind": "silo3D"}))
+    for tool in ("granularfoam-results", "granularfoam-fit"):
+        res = subprocess.run([tool, str(case3), "--output-dir", str(tmp_path / "r3")]
+                             + (["--no-render"] if tool == "granularfoam-results" else []),
+                             capture_output=True, text=True)
+        assert res.returncode == 1, (tool, res.stdout + res.stderr)
+        assert "the 3-D silo with an eccentric outlet" in res.stderr
+        assert "python -m granularfoam.silo3d" in res.stderr and "--report" in res.stderr
+    assert not (tmp_path / "r3").exists()
 
 
 @pytest.mark.parametrize("damage,failed", [

@@ -11,6 +11,7 @@ import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -20,6 +21,7 @@ import pytest
 from foamlib import FoamFile
 from scipy.optimize import brentq
 
+from conftest import REPO
 from granularfoam import study, sweep
 from granularfoam.analysis import shear_band_width
 from granularfoam.case import read_case_parameters, template_dir
@@ -251,6 +253,54 @@ def test_resume_after_a_kill(tmp_path):
     assert not (case / "log.granularPimpleFoam.run").exists()
     assert (case / "log.granularPimpleFoam.run.1").read_text() == "an earlier resume\n"
     assert (case / "log.granularPimpleFoam.run.2").read_text() == "Time = 20.5\nTime = 21\n"
+
+
+def test_before_allrun_refuses_a_finished_case_and_resumes_a_killed_one(tmp_path):
+    """What a tutorial's Allrun does first with a case that has run before:
+    OpenFOAM's runApplication would skip the mesher and the solver (their
+    logs exist) and the Allrun would exit 0, the interrupted log copied to
+    log.granularPimpleFoam as if it had finished."""
+    from granularfoam.sweep import before_allrun, main
+    v = Variant("c")
+    done = _fake_case(tmp_path / "done", v, "finished")
+    with pytest.raises(ValueError, match=r"has run to its end before "
+                                         r"\(log\.granularPimpleFoam\): \./Allclean it first"):
+        before_allrun(done)
+    assert main(["--before-allrun", str(done)]) == 1
+    killed = _fake_case(tmp_path / "killed", v, "killed")
+    what = before_allrun(killed)
+    assert what.startswith(f"resuming {killed.resolve()} (restart from t = 20; "
+                           "log.granularPimpleFoam.run kept as log.granularPimpleFoam.run.1)")
+    assert not (killed / "log.granularPimpleFoam.run").exists()
+    assert (killed / "30.incomplete").is_dir()
+    # interrupted in a later stage (flatSilo's age stage): refused, not resumed
+    later = _fake_case(tmp_path / "later", v, "killed")
+    (later / "log.granularPimpleFoam.age").write_text("Time = 1\n")
+    with pytest.raises(ValueError, match=r"interrupted after its solver run "
+                                         r"\(log\.granularPimpleFoam\.age\)"):
+        before_allrun(later)
+    assert (later / "log.granularPimpleFoam.run").exists()      # left as it was
+    assert before_allrun(_fake_case(tmp_path / "new", v, "unstarted")) is None
+
+
+def test_tutorial_allrun_refuses_a_finished_case_and_a_misspelt_mesh(tmp_path):
+    """The silo tutorial's Allrun, run again in a case that ran to its end,
+    stops with the reason (it had exited 0, doing nothing); a misspelt -mesh
+    is named at once (it had been only in log.granularfoam-mesh)."""
+    case = tmp_path / "silo"
+    shutil.copytree(REPO / "tutorials" / "granularPimpleFoam" / "silo", case)
+    proc = subprocess.run(["./Allrun", "-mesh", "standrd"], cwd=case,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert "Allrun: -mesh standrd: not one of coarse, standard, fine" in proc.stderr
+    assert not list(case.glob("log.*"))
+    (case / "log.granularPimpleFoam").write_text("End\n")
+    proc = subprocess.run(["./Allrun"], cwd=case, capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 1
+    assert "has run to its end before (log.granularPimpleFoam): ./Allclean it " \
+        "first" in proc.stderr
+    assert sorted(p.name for p in case.glob("log.*")) == ["log.granularPimpleFoam"]
 
 
 def _fake_allrun(case, text="Time = 30\nEnd\n"):

@@ -218,18 +218,28 @@ def fit_case(case: str | Path, name: str = DEFAULT_NAME, time: str | None = None
 def refuse_bad_run(case: str | Path, time: str | None = None) -> None:
     """ValueError naming the cause if a run's latest write (or ``time``) is
     no result at all: the run failed (its solver log ends in an error, for
-    the latest write), NaN or Inf in the fields or the wall stress,
+    the latest write) or did not reach the steady state (for the latest
+    write: an unsteady state is taken only by its time), NaN or Inf in the
+    fields or the wall stress,
     sigma_n < 0 on a wall face, or the discharge reversed or zero (material
     in at the outlet or out at the top, or nothing out; if the case has the
     flux tables) (granularfoam.checks)."""
     log = Path(case) / solver_log(case)
     if time is None and log.is_file():
-        fatal = read_log(log).fatal
-        if fatal:
+        summary = read_log(log)
+        if summary.fatal:
             raise ValueError(
-                f"{case}: the run failed ({log.name}: {fatal}): its latest write is "
-                "not a result, no results written (granularfoam-check; --time T "
+                f"{case}: the run failed ({log.name}: {summary.fatal}): its latest write "
+                "is not a result, no results written (granularfoam-check; --time T "
                 "for a write of one's own choosing)")
+        if summary.steady_time is None:
+            end = "" if summary.time is None else f" at t = {summary.time:g} s"
+            how = "ended" if summary.ended else "stopped (killed or still running)"
+            raise ValueError(
+                f"{case}: the run {how}{end} without the steady state ({log.name} has "
+                "no 'steady state reached'): its latest write is not a steady "
+                "discharge, no results written (granularfoam-check; resume the run, "
+                "or --time T for a write of one's own choosing)")
     bad = non_finite(case, time)
     if bad:
         raise ValueError(f"{case}: NaN or Inf in " + "; ".join(bad)
@@ -509,7 +519,7 @@ def results_main(argv: Sequence[str] | None = None) -> int:
     args = p.parse_args(argv)
     out = args.output_dir or args.case / "results"
     try:
-        require_hopper_silo(args.case, "granularfoam-results")
+        require_hopper_silo(args.case, "granularfoam-results", axisymmetric=True)
         r = case_results(args.case, out, args.time, None if args.fit_K else args.K,
                          render=not args.no_render, name=args.name,
                          check=not args.no_check)
@@ -550,11 +560,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="where to write fit.json and the PNGs (default: the case)")
     args = p.parse_args(argv)
     try:
-        require_hopper_silo(args.case, "granularfoam-fit")
+        require_hopper_silo(args.case, "granularfoam-fit", axisymmetric=True)
         _, s = fit_case(args.case, args.name, args.time, args.rho, args.g,
                         None if args.fit_K else args.K, args.output_dir)
     except (FileNotFoundError, ValueError, RuntimeError) as e:
-        print(f"granularfoam-fit: {e}")
+        print(f"granularfoam-fit: {e}", file=sys.stderr)
         return 1
     print(f"{args.case} t = {s['time']}:")
     for line in summary_lines(s):

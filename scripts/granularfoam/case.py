@@ -471,16 +471,26 @@ def case_geometry(case: str | Path) -> SiloGeometry:
     return SiloGeometry.from_json(path)
 
 
-def require_hopper_silo(case: str | Path, tool: str) -> None:
+def require_hopper_silo(case: str | Path, tool: str, axisymmetric: bool = False) -> None:
     """ValueError if the case is the flat-bottomed silo (geometry.json kind
     flatSilo), whose walls are a bin and a floor, not a bin and a hopper:
-    its results have their own tool."""
+    its results have their own tool.  axisymmetric: also if it is the 3-D
+    silo (kind silo3D), whose eccentric outlet the axisymmetric fits,
+    figures and EN 1991-4 loads do not describe (its report is
+    ``python -m granularfoam.silo3d CASE --report``)."""
     import json
     path = Path(case) / GEOMETRY_FILE
-    if path.is_file() and json.loads(path.read_text()).get("kind") == "flatSilo":
+    kind = json.loads(path.read_text()).get("kind") if path.is_file() else None
+    if kind == "flatSilo":
         raise ValueError(f"{case} is a flat-bottomed silo ({path}: kind flatSilo), with "
                          f"no hopper: {tool} reads a bin and a hopper; its results are "
                          f"'python -m granularfoam.flatresults {case}'")
+    if axisymmetric and kind == "silo3D":
+        raise ValueError(f"{case} is the 3-D silo with an eccentric outlet ({path}: kind "
+                         f"silo3D): {tool} treats a case as axisymmetric (its profiles, "
+                         "fits, flow figure and EN 1991-4 loads would be of a concentric "
+                         f"silo); its results are 'python -m granularfoam.silo3d {case} "
+                         "--report'")
 
 
 def case_density(case: str | Path) -> float | None:

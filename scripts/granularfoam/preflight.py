@@ -178,6 +178,47 @@ def check_keywords(case: str | Path) -> list[str]:
     return keys
 
 
+#: Keywords of fvSolution's PIMPLE dictionary that granularPimpleFoam reads
+#: (pimpleControl's and its own).  OpenFOAM ignores a keyword it does not
+#: know, so a misspelt one (nOuterCorrector) runs with the default.
+PIMPLE_KEYWORDS = frozenset({
+    "nOuterCorrectors", "nCorrectors", "nNonOrthogonalCorrectors", "momentumPredictor",
+    "transonic", "consistent", "residualControl", "outerCorrectorResidualControl",
+    "turbOnFinalIterOnly", "finalOnLastPimpleIterOnly", "simpleRho", "ddtCorr",
+    "pRefCell", "pRefValue", "pRefPoint", "checkMeshCourantNo", "moveMeshOuterCorrectors",
+    "correctPhi", "finalSolverOnLastOuter", "relaxationIndependentFlux",
+    "fluxRelaxationFactor", "extrapolation"})
+
+
+def check_solution_controls(case: str | Path) -> list[str]:
+    """The PIMPLE keywords of system/fvSolution (and fvSolution.steady, the
+    steady mode's); PreflightError for one that is not known but close to a
+    known one (a misspelling OpenFOAM would ignore).  Other unknown keywords
+    pass: they may be OpenFOAM's own that this list does not name."""
+    found: list[str] = []
+    for name in ("fvSolution", "fvSolution.steady"):
+        path = Path(case) / "system" / name
+        if not path.is_file():
+            continue
+        try:
+            pimple = FoamFile(path)["PIMPLE"]
+        except (KeyError, ValueError, TypeError):
+            continue
+        keys = pimple.as_dict() if hasattr(pimple, "as_dict") else dict(pimple)
+        for k in keys:
+            k = str(k)
+            if k in PIMPLE_KEYWORDS or k.startswith("#") or k.startswith("$"):
+                found.append(k)
+                continue
+            close = difflib.get_close_matches(k, sorted(PIMPLE_KEYWORDS), n=1, cutoff=0.8)
+            if close:
+                raise PreflightError(
+                    f"{path}: PIMPLE: unknown keyword {k!r}; did you mean {close[0]!r}? "
+                    "(OpenFOAM ignores a keyword it does not know: the run would use "
+                    f"the default of {close[0]})")
+    return found
+
+
 def check_values(case: str | Path) -> dict[str, Any]:
     """caseParameters' values of the silo's parameters (granularfoam.case's
     STORED ones that are there), each checked as granularfoam-setup --set
@@ -423,5 +464,6 @@ def preflight(case: str | Path) -> dict[str, Any]:
     return {"hRef": check_href(case),
             "caseParameters": check_keywords(case),
             "values": check_values(case),
+            "solution_controls": check_solution_controls(case),
             "normal_velocity": check_flow_directions(case),
             "discharge": check_discharge(case)}

@@ -31,10 +31,12 @@ running two solvers in one case.
 
 from __future__ import annotations
 
+import argparse
 import fcntl
 import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -236,6 +238,31 @@ def resume_case(case: str | Path) -> str:
             done.append(f"{log.name} kept as {_keep_log(log).name}")
             break
     return "; ".join(done)
+
+
+def before_allrun(case: str | Path) -> str | None:
+    """What a tutorial's Allrun does with a case that has run before (it
+    calls this first, through ``python -m granularfoam.sweep --before-allrun``):
+    a finished case is refused (ValueError: OpenFOAM's runApplication would
+    skip every step of it and exit 0); a half-finished one is resumed from
+    its last complete write (:func:`resume_case`; the message says from
+    where); a new one is left as it is (None).  A case interrupted in a
+    later stage than the solver run (a log other than the run's) is
+    refused too: its stages cannot be told apart from finished ones."""
+    case = Path(case).resolve()
+    if is_finished(case):
+        raise ValueError(f"{case} has run to its end before ({FINAL_LOG}): ./Allclean "
+                         "it first to run it again from the start (its results are kept "
+                         "until then)")
+    if case_state(case) != "partial":
+        return None
+    kept = re.compile(rf"^{re.escape(FINAL_LOG)}\.(?:{'|'.join(STAGES)})(?:\.\d+)?$")
+    other = sorted(p.name for p in case.glob(f"{FINAL_LOG}.*")
+                   if not kept.match(p.name) and not p.name.endswith(".peakRSS"))
+    if other:
+        raise ValueError(f"{case} was interrupted after its solver run ({', '.join(other)}): "
+                         "./Allclean it first to run it again from the start")
+    return f"resuming {case} ({resume_case(case)}); its mesh is kept"
 
 
 @dataclass(frozen=True)
@@ -510,3 +537,25 @@ def run_variants(variants: Sequence[Variant], workdir: str | Path, jobs: int = 2
     if show.tty:
         show.stream.write("\n")
     return {v.name: results[v.name] for v in variants}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """python -m granularfoam.sweep --before-allrun CASE (what :func:`before_allrun` does)."""
+    p = argparse.ArgumentParser(prog="python -m granularfoam.sweep",
+                                description="Prepare a tutorial case for its Allrun: refuse "
+                                            "a finished case, resume a half-finished one "
+                                            "from its last complete write.")
+    p.add_argument("--before-allrun", type=Path, metavar="CASE", required=True)
+    args = p.parse_args(argv)
+    try:
+        what = before_allrun(args.before_allrun)
+    except ValueError as e:
+        print(f"Allrun: {e}", file=sys.stderr)
+        return 1
+    if what:
+        print(f"Allrun: {what}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
