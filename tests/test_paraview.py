@@ -138,5 +138,10 @@ def test_results_command_line_without_images(silo, tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "ParaView images skipped" in proc.stdout
     for name in ("fit.json", "wallNormalStress.png", "wallFriction.png", "flowField.png",
-                 "results.json"):
+                 "en1991.json", "results.json"):
         assert (out / name).stat().st_size > 0, name
+    # results.json lists every file it wrote, and so does the summary line
+    listed = json.loads((out / "results.json").read_text())["files"]
+    assert listed["en1991"] == "en1991.json"
+    for name in listed.values():
+        assert (out / name).is_file() and name in proc.stdout, name

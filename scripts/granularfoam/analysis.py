@@ -289,10 +289,14 @@ def case_results(case: str | Path, output_dir: str | Path, time: str | None = No
         "case": case.resolve().name, "time": t,
         "foam_file": foam_file(case).name,
         "files": {"fit": "fit.json", "wall_normal_stress": "wallNormalStress.png",
-                  "wall_friction": "wallFriction.png", "flow_field": "flowField.png"},
+                  "wall_friction": "wallFriction.png", "flow_field": "flowField.png",
+                  "en1991": "en1991.json"},       # written by fit_case's EN 1991-4 step
     }
     results["age"] = age.add_to_results(case, out, float(t), geometry,
                                         geometry.planar_wedge_volume)  # age.png, age.json
+    for key in ("figure", "json"):
+        if key in results["age"]:
+            results["files"][f"age_{key}"] = results["age"][key]
     if render:
         try:
             images = render_case(case, out / "paraview", time=float(t))

@@ -75,6 +75,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Sequence
@@ -532,3 +533,11 @@ def add_to_results(fig: Any, fit: dict[str, Any], geometry: SiloGeometry, rho: f
     ax.legend(loc="lower right", fontsize=7, frameon=False)
     fig.savefig(out / name, dpi=150)
     return {k: v.coefficients for k, v in variants.items()}
+
+
+if __name__ == "__main__":
+    # a library module: its command is granularfoam-results
+    print("granularfoam.en1991 has no command of its own: granularfoam-results CASE "
+          "writes en1991.json (the EN 1991-4 loads) with the other results "
+          "(docs/engineering.md)", file=sys.stderr)
+    raise SystemExit(2)
