@@ -281,6 +281,13 @@ def test_before_allrun_refuses_a_finished_case_and_resumes_a_killed_one(tmp_path
         before_allrun(later)
     assert (later / "log.granularPimpleFoam.run").exists()      # left as it was
     assert before_allrun(_fake_case(tmp_path / "new", v, "unstarted")) is None
+    # the solver ended but a later step (reconstructPar) failed: refused, as
+    # the Allrun would skip every step again
+    ended = _fake_case(tmp_path / "ended", v, "killed")
+    (ended / "log.granularPimpleFoam.run").write_text("Time = 30\nEnd\n")
+    with pytest.raises(ValueError, match=r"its solver run ended \(log\.granularPimpleFoam"
+                                         r"\.run\) but the Allrun failed after it"):
+        before_allrun(ended)
 
 
 def test_tutorial_allrun_refuses_a_finished_case_and_a_misspelt_mesh(tmp_path):

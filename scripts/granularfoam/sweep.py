@@ -246,9 +246,10 @@ def before_allrun(case: str | Path) -> str | None:
     a finished case is refused (ValueError: OpenFOAM's runApplication would
     skip every step of it and exit 0); a half-finished one is resumed from
     its last complete write (:func:`resume_case`; the message says from
-    where); a new one is left as it is (None).  A case interrupted in a
-    later stage than the solver run (a log other than the run's) is
-    refused too: its stages cannot be told apart from finished ones."""
+    where); a new one is left as it is (None).  Refused too: a case
+    interrupted in a later stage than the solver run (a log other than the
+    run's), and one whose solver run ended but whose Allrun failed after
+    it (reconstructPar): the Allrun would skip their steps again."""
     case = Path(case).resolve()
     if is_finished(case):
         raise ValueError(f"{case} has run to its end before ({FINAL_LOG}): ./Allclean "
@@ -262,6 +263,13 @@ def before_allrun(case: str | Path) -> str | None:
     if other:
         raise ValueError(f"{case} was interrupted after its solver run ({', '.join(other)}): "
                          "./Allclean it first to run it again from the start")
+    ended = [f"{FINAL_LOG}.{s}" for s in STAGES if _log_ended(case / f"{FINAL_LOG}.{s}")]
+    if ended:
+        # the solver finished, a later step (reconstructPar) did not: the
+        # Allrun would skip them all again
+        raise ValueError(f"{case}: its solver run ended ({ended[0]}) but the Allrun "
+                         "failed after it (see its other logs): ./Allclean it first to "
+                         "run it again from the start")
     return f"resuming {case} ({resume_case(case)}); its mesh is kept"
 
 
