@@ -118,4 +118,4 @@ def test_fit_cli(synthetic_case):
     assert _is_png(synthetic_case / "wallNormalStress.png")
     missing = subprocess.run([*exe, str(synthetic_case / "nothing")],
                              capture_output=True, text=True)
-    assert missing.returncode != 0 and "geometry.json" in missing.stdout
+    assert missing.returncode != 0 and "geometry.json" in missing.stderr   # errors: stderr
