@@ -1292,10 +1292,10 @@ class Benchmark:
         # pimpleFoam built as granularPimpleFoam is: the same rounds, beside
         bindir, built = build_same_rules_newtonian(self.workdir)
         self.r.say(f"  {SAME_BUILD_SOLVER} (the project's wmake rules): {built}")
-        s_case = same_build_case(n_case, base / "overhead-pimpleFoamSameBuild") \
-            if bindir else None
-        s_env = {**SAME_ALLOCATOR, "PATH": f"{bindir}{os.pathsep}{os.environ['PATH']}"} \
-            if bindir else None
+        # (its case, its environment: its bin folder first on PATH), if built
+        same_run = (same_build_case(n_case, base / "overhead-pimpleFoamSameBuild"),
+                    {**SAME_ALLOCATOR, "PATH": f"{bindir}{os.pathsep}{os.environ['PATH']}"}
+                    ) if bindir else None
         rounds: list[tuple[StepCost, StepCost, float]] = []
         same: list[tuple[StepCost, StepCost, float]] = []
         for k in range(self.s.overhead_rounds):
@@ -1306,10 +1306,10 @@ class Benchmark:
                               f"{NEWTONIAN_SOLVER} (nu {nu:.3g}), {self.s.mesh}{tag}",
                               self.r, self.workdir, SAME_ALLOCATOR)
             rounds.append((g, n, ratio(g.seconds_per_step, n.seconds_per_step)))
-            if s_case is not None and s_env is not None:
-                m = measure_steps(s_case, self.s.skip_steps,
+            if same_run:
+                m = measure_steps(same_run[0], self.s.skip_steps,
                                   f"{SAME_BUILD_SOLVER}, {self.s.mesh}{tag}",
-                                  self.r, self.workdir, s_env)
+                                  self.r, self.workdir, same_run[1])
                 same.append((g, m, ratio(g.seconds_per_step, m.seconds_per_step)))
         g, n, value = median_round(rounds)
         cells = cell_count(g_case)
