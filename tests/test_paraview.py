@@ -140,8 +140,11 @@ def test_results_command_line_without_images(silo, tmp_path):
     for name in ("fit.json", "wallNormalStress.png", "wallFriction.png", "flowField.png",
                  "en1991.json", "results.json"):
         assert (out / name).stat().st_size > 0, name
-    # results.json lists every file it wrote, and so does the summary line
-    listed = json.loads((out / "results.json").read_text())["files"]
-    assert listed["en1991"] == "en1991.json"
-    for name in listed.values():
+    # results.json lists every file it wrote (the age files under "age"),
+    # and so does the summary line
+    r = json.loads((out / "results.json").read_text())
+    assert r["files"]["en1991"] == "en1991.json"
+    listed = [*r["files"].values(), *(r["age"][k] for k in ("figure", "json")
+                                      if k in r["age"])]
+    for name in listed:
         assert (out / name).is_file() and name in proc.stdout, name

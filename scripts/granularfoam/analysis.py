@@ -294,9 +294,6 @@ def case_results(case: str | Path, output_dir: str | Path, time: str | None = No
     }
     results["age"] = age.add_to_results(case, out, float(t), geometry,
                                         geometry.planar_wedge_volume)  # age.png, age.json
-    for key in ("figure", "json"):
-        if key in results["age"]:
-            results["files"][f"age_{key}"] = results["age"][key]
     if render:
         try:
             images = render_case(case, out / "paraview", time=float(t))
@@ -532,8 +529,9 @@ def results_main(argv: Sequence[str] | None = None) -> int:
         return 1
     for line in summary_lines(json.loads((out / r["files"]["fit"]).read_text())):
         print(line)
+    age_files = [r["age"][k] for k in ("figure", "json") if k in r["age"]]
     print(f"{args.case} t = {r['time']}: results in {out}: "
-          + ", ".join(r["files"].values())
+          + ", ".join([*r["files"].values(), *age_files])
           + (", paraview/ (" + ", ".join(sorted(r["paraview"])) + ")"
              if "skipped" not in r["paraview"]
              else f"; ParaView images skipped: {r['paraview']['skipped']}"))
