@@ -217,14 +217,11 @@ void Foam::granularModel::solveThetaEqn()
 
     // (3/2)(ddt(theta) + div(phi theta) - theta div(phi))
     //   - laplacian(dp^2 k', theta) == Sp theta + Su + fvOptions:
-    // the scheme-selected operators as fvm terms; the sources, with
-    // +(3/2) div(phi) in the implicit one, added to the matrix's diagonal
-    // and source in place below, without a matrix or a field of their own
-    fvScalarMatrix thetaEqn
-    (
-        1.5*(fvm::ddt(theta) + fvm::div(phi_, theta))
-      - fvm::laplacian(thetaDiffusivity, theta)
-    );
+    // the transport terms as fvSchemes selects them (thetaTransport); the
+    // sources, with +(3/2) div(phi) in the implicit one, added to the
+    // matrix's diagonal and source in place below, without a matrix or a
+    // field of their own
+    fvScalarMatrix thetaEqn(thetaTransport(thetaDiffusivity));
 
     // div(phi) as fvc::div(phi) computes it (fvc::surfaceIntegrate: the same
     // sums in the same order), into the cells only
@@ -292,15 +289,20 @@ void Foam::granularModel::solveThetaEqn()
             source[celli] += V[celli]*Su;
         }
     }
-    thetaEqn -= fvOptions(theta);
+    if (fvOptions.appliesToField(theta.name()))
+    {
+        thetaEqn -= fvOptions(theta);
+    }
 
     thetaEqn.relax();
     fvOptions.constrain(thetaEqn);
     thetaEqn.solve();
     fvOptions.correct(theta);
 
-    // Floor at thetaMin, reported
+    // Floor at thetaMin, reported, with the range after it
     label nFloor = 0;
+    scalar thetaLow = GREAT;
+    scalar thetaPeak = -GREAT;
     forAll(theta, celli)
     {
         if (!std::isfinite(theta[celli]))
@@ -316,11 +318,14 @@ void Foam::granularModel::solveThetaEqn()
             theta[celli] = thetaMin_.value();
             ++nFloor;
         }
+        thetaLow = min(thetaLow, theta[celli]);
+        thetaPeak = max(thetaPeak, theta[celli]);
     }
     reduce(nFloor, sumOp<label>());
+    reduce(thetaLow, minOp<scalar>());
+    reduce(thetaPeak, maxOp<scalar>());
 
     // Runaway: stop at once, before anything is written at this time
-    const scalar thetaPeak = gMax(theta.primitiveField());
     if (thetaPeak > thetaMax_.value())
     {
         // Each rank holding a cell above thetaMax says where; then all stop
@@ -344,10 +349,15 @@ void Foam::granularModel::solveThetaEqn()
             << "    (runaway shear heating; see docs/numerics.md)."
             << " The last complete write is kept." << exit(FatalError);
     }
-    theta.correctBoundaryConditions();
 
-    Info<< "theta: min " << gMin(theta.primitiveField())
-        << " max " << gMax(theta.primitiveField())
+    // The solve evaluated the boundary conditions with these cell values,
+    // unless the floor or an fvOption changed them since
+    if (nFloor || fvOptions.appliesToField(theta.name()))
+    {
+        theta.correctBoundaryConditions();
+    }
+
+    Info<< "theta: min " << thetaLow << " max " << thetaPeak
         << " cells at thetaMin " << nFloor << endl;
 }
 
@@ -429,7 +439,8 @@ Foam::granularModel::granularModel
         ),
         U.mesh(),
         dimensionedScalar(dimViscosity, Zero)
-    )
+    ),
+    thetaSchemesReported_(thetaSchemes::unknown)
 {
     readParameters();
 

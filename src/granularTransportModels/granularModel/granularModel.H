@@ -58,6 +58,14 @@ Description
     thetaSource applies to it too; in a transient with few outer
     correctors the relaxation, like any, changes the time history.
 
+    The transport terms of the theta equation follow fvSchemes (ddt(theta),
+    div(phi,theta), laplacian(thetaDiffusivity,theta)).  When these are the
+    silo's, Euler or steadyState, Gauss upwind and Gauss linear uncorrected,
+    on a static mesh, the matrix is assembled in one pass over the faces,
+    with the coefficients the operators give (the same numbers; the log says
+    which way at the start, and DebugSwitches { granularModel 1; } compares
+    the two in every solve); any other entry takes the operators.
+
     Every keyword of transportProperties and of the law's sub-dictionary is
     checked: a missing or non-positive parameter, wrong dimensions, or an
     unknown keyword (with the closest valid one named) stops the run with a
@@ -134,6 +142,7 @@ Usage
 
 SourceFiles
     granularModel.C
+    granularModelThetaTransport.C
 
 \*---------------------------------------------------------------------------*/
 
@@ -144,6 +153,7 @@ SourceFiles
 #include "IOdictionary.H"
 #include "volFields.H"
 #include "surfaceFields.H"
+#include "fvMatricesFwd.H"
 #include "granularViscosityLaw.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
@@ -204,6 +214,12 @@ class granularModel
         //- Kinematic viscosity [m2/s]
         volScalarField nu_;
 
+        //- How the transport part of the theta equation is built
+        enum class thetaSchemes { unknown, general, euler, steady };
+
+        //- The way last reported in the log
+        mutable thetaSchemes thetaSchemesReported_;
+
 
     // Private Member Functions
 
@@ -221,6 +237,37 @@ class granularModel
         //  the final iteration), 1 without one; outside (0, 1] a
         //  FatalIOError
         scalar sourceRelaxationFactor(const bool finalIter) const;
+
+        //- The way fvSchemes' entries for theta allow: the silo's schemes
+        //  (Euler or steadyState, Gauss upwind, Gauss linear uncorrected)
+        //  on a static mesh, else general
+        thetaSchemes thetaSchemesSelected
+        (
+            const dimensionedScalar& diffusivity
+        ) const;
+
+        //- (3/2)(ddt(theta) + div(phi, theta)) - laplacian(D, theta) by
+        //  the fvSchemes-selected operators
+        tmp<fvScalarMatrix> thetaTransportGeneral
+        (
+            const dimensionedScalar& diffusivity
+        ) const;
+
+        //- The same, with the silo's schemes, assembled in one pass over
+        //  the faces (without the time derivative if not transient)
+        tmp<fvScalarMatrix> thetaTransportAssembled
+        (
+            const dimensionedScalar& diffusivity,
+            const bool transient
+        ) const;
+
+        //- The transport part of the theta equation
+        //  (granularModelThetaTransport.C); with debug, the assembled one
+        //  is compared with the general one in the log
+        tmp<fvScalarMatrix> thetaTransport
+        (
+            const dimensionedScalar& diffusivity
+        ) const;
 
         //- Solve the theta equation
         void solveThetaEqn();
