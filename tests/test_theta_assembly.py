@@ -138,3 +138,23 @@ def test_other_schemes_take_the_operators(tmp_path, entry, scheme):
     _set_scheme(case, entry, scheme)
     log = foam("granularPimpleFoam", case).stdout
     assert OPERATORS in log and ASSEMBLED not in log
+
+
+def test_an_fvoption_on_theta_still_applies(tmp_path):
+    """A source on theta (constant/fvOptions) enters the equation on either
+    path; without one, none is assembled."""
+    theta = {}
+    for name in ("plain", "heated"):
+        case = _silo(tmp_path / name, debug=False)
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["endTime"] = 2
+            cd["writeInterval"] = 1
+        if name == "heated":
+            (case / "constant" / "fvOptions").write_text(
+                "FoamFile { version 2.0; format ascii; class dictionary; object fvOptions; }\n"
+                "heating { type scalarSemiImplicitSource; selectionMode all;"
+                " volumeMode specific; injectionRateSuSp { theta (1 0); } }\n")
+        log = foam("granularPimpleFoam", case).stdout
+        assert ASSEMBLED in log
+        theta[name] = np.asarray(FoamCase(case)["2"]["theta"].internal_field, dtype=float)
+    assert (theta["heated"] - theta["plain"]).mean() > 0.1
