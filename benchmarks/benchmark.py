@@ -19,7 +19,10 @@ One run measures, on one mesh (default: standard):
    In each round a third run, pimpleFoam built from the OpenFOAM source
    with the project's wmake rules (``pimpleFoamSameBuild``), gives the
    ratio without the compilers' difference (Debian builds at -O3, the
-   project at -O2): the table's line under overhead_ratio.
+   project at -O2): the table's line under overhead_ratio.  With
+   ``--instructions`` the three also run under valgrind's callgrind, and the
+   table gives their instructions per step and the ratios of those, which do
+   not move with the machine's speed.
 2. ``speedup_to_steady``: solver wall time from rest to the steady state of
    granularSteadyState's criterion with the plain baseline (one run at a
    fixed dt at Courant number 0.5, ``nOuterCorrectors 1``, everything else the
@@ -565,6 +568,71 @@ def same_build_case(newtonian: str | Path, dest: str | Path) -> Path:
     return dest
 
 
+#: the instruction counter of --instructions: valgrind's callgrind, its
+#: profile discarded (the count is in its summary line)
+CALLGRIND = ("valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null")
+_I_REFS = re.compile(r"==\d+==\s+I\s+refs:\s+([\d,]+)")
+
+
+def instruction_count(text: str) -> int | None:
+    """The instructions executed, from callgrind's summary line in a log."""
+    m = _I_REFS.search(text)
+    return int(m.group(1).replace(",", "")) if m else None
+
+
+def count_instructions(case: Path, steps: int, label: str, reporter: Reporter,
+                       extra_env: Mapping[str, str] | None = None
+                       ) -> tuple[int | None, str | None]:
+    """The instructions of ``steps`` steps of a short-run case (a copy of it,
+    ``<case>-callgrind-<steps>``, with endTime moved) under callgrind; (the
+    count or None, why not)."""
+    copy = case.with_name(f"{case.name}-callgrind-{steps}")
+    if copy.exists():
+        shutil.rmtree(copy)
+    shutil.copytree(case, copy, ignore=shutil.ignore_patterns("log.*"))
+    with FoamFile(copy / "system" / "controlDict") as f:
+        f["endTime"] = float(f["startTime"]) + steps * float(f["deltaT"])
+        app = str(f["application"])
+    log = copy / f"log.{app}"
+    code, _, _ = _run_watched([*CALLGRIND, app], copy, log,
+                              lambda: [log] if log.is_file() else [], label, reporter,
+                              None, extra_env)
+    text = log.read_text(errors="replace") if log.is_file() else ""
+    count = instruction_count(text)
+    if code != 0 or count is None:
+        return None, fatal_reason(text) or f"exit status {code}, no instruction count"
+    return count, None
+
+
+def instructions_per_step(cases: Mapping[str, tuple[Path, Mapping[str, str]]],
+                          short: int, long: int, reporter: Reporter) -> dict[str, Any]:
+    """Part 1 with --instructions: each case's instructions per step over
+    steps short+1 to long, (count(long) - count(short))/(long - short), and
+    the ratios of the first case to the others."""
+    if shutil.which(CALLGRIND[0]) is None:
+        return {"note": "valgrind not found (Debian package valgrind)"}
+    per_step: dict[str, float] = {}
+    errors: dict[str, str] = {}
+    for name, (case, env) in cases.items():
+        counts = []
+        for n in (short, long):
+            c, why = count_instructions(case, n, f"{name} under callgrind, {n} steps",
+                                        reporter, env)
+            if c is None:
+                errors[name] = why or "no count"
+                break
+            counts.append(c)
+        if len(counts) == 2:
+            per_step[name] = (counts[1] - counts[0]) / (long - short)
+            reporter.say(f"  {name}: {per_step[name] / 1e6:.1f} million instructions per "
+                         f"step over steps {short + 1}-{long}")
+    first = next(iter(cases))
+    ratios = {name: ratio(per_step.get(first), v)
+              for name, v in per_step.items() if name != first}
+    return {"per_step": per_step, "ratios": ratios, "steps": [short, long],
+            "errors": errors, "counter": " ".join(CALLGRIND)}
+
+
 def truncate(case: str | Path, end_time: float) -> None:
     """End a tutorial copy's run at ``end_time`` (a --quick run): controlDict
     endTime (and writeInterval, so that it is written), reached without the
@@ -962,6 +1030,8 @@ class Settings:
     #: --quick: the runs "to steady" end at this simulated time instead
     #: (None: QUICK_STEPS steps of the tutorial's start-up dt)
     quick_time: float | None = None
+    #: overhead: also count the instructions per step (callgrind)
+    instructions: bool = False
 
     @property
     def scaling_meshes(self) -> tuple[str, ...]:
@@ -1312,6 +1382,14 @@ class Benchmark:
                                   self.r, self.workdir, same_run[1])
                 same.append((g, m, ratio(g.seconds_per_step, m.seconds_per_step)))
         g, n, value = median_round(rounds)
+        instructions = None
+        if self.s.instructions:
+            # the instruction counts do not depend on what else runs
+            runs = {SOLVER: (g_case, SAME_ALLOCATOR), NEWTONIAN_SOLVER: (n_case, SAME_ALLOCATOR)}
+            if same_run:
+                runs[SAME_BUILD_SOLVER] = same_run
+            instructions = instructions_per_step(runs, self.s.skip_steps, self.s.steps,
+                                                 self.r)
         cells = cell_count(g_case)
         out = {"value": value,
                "state_time": float(t), "state_case": rec.case, "dt": dt,
@@ -1323,6 +1401,8 @@ class Benchmark:
                            "ratio": r} for a, b, r in rounds],
                "granular": g.to_json(), "newtonian": n.to_json(),
                "same_build": _same_build_result(same, built)}
+        if instructions is not None:
+            out["instructions"] = instructions
         self.result["overhead"] = out
         self.save()
         return out
@@ -1512,6 +1592,16 @@ def format_table(result: dict[str, Any]) -> str:
                      + f"; median {_f(sb.get('value'))}")
     elif sb:
         lines.append(f"   against {SAME_BUILD_SOLVER}: not measured ({sb.get('note')})")
+    ins = (o or {}).get("instructions")
+    if ins and ins.get("per_step"):
+        a, b = ins["steps"]
+        lines.append(f"   instructions per step (callgrind, steps {a + 1}-{b}): " + ", ".join(
+            f"{name} {v / 1e6:.1f} M" for name, v in ins["per_step"].items())
+            + "; " + SOLVER + " over " + ", ".join(
+            f"{name} {_f(r, '.4g')}" for name, r in ins["ratios"].items())
+            + "".join(f"; {name}: {why}" for name, why in ins.get("errors", {}).items()))
+    elif ins:
+        lines.append(f"   instructions per step: not counted ({ins.get('note') or ins.get('errors')})")
 
     lines.append("")
     lines.append("2. time to steady, 1 rank (solver wall time)")
@@ -1680,6 +1770,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--baseline-dt", type=float, default=None, metavar="SECONDS",
                    help="the baseline's fixed dt (default: Courant number 0.5 at the "
                         "default run's last state)")
+    p.add_argument("--instructions", action="store_true",
+                   help="overhead: also count each solver's instructions per step "
+                        "under valgrind's callgrind (steps --skip-steps+1 to --steps; "
+                        "about 10 minutes on standard; the count does not depend on "
+                        "the machine's load)")
     p.add_argument("--interval", type=float, default=30.0,
                    help="seconds between progress lines when not on a terminal "
                         "(default: %(default)s)")
@@ -1707,7 +1802,7 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
                     steady_budget=args.steady_budget, baseline_dt=args.baseline_dt,
                     fine_steady=not args.no_fine_steady, interval=args.interval,
                     steady_mode_mesh=args.steady_mode_mesh,
-                    quick_time=args.quick_time)
+                    quick_time=args.quick_time, instructions=args.instructions)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -557,3 +557,54 @@ def test_table_reports_cost_per_cell_iteration_and_memory_on_every_mesh():
     assert "us/cell/iter" in table and "peak RSS [MB]" in table
     assert re.search(r"coarse\s+42\.0\s+9\.5\s+23\.0\s+3\.3\s+540\s+5\.09\s+1\.8\s+"
                      r"7\.70e-04\s+110 / 101", table)
+
+
+def test_instructions_per_step_counts_each_case_twice_under_callgrind(tmp_path, monkeypatch):
+    """--instructions: each overhead case is copied and run for --skip-steps
+    and for --steps steps under callgrind (with its environment); the count
+    per step is the difference over the steps between, and the ratios are the
+    first solver's over the others'.  A case whose run fails says why; no
+    valgrind, no counts."""
+    cases = {}
+    for name, app in (("g", "granularPimpleFoam"), ("n", "pimpleFoam")):
+        (tmp_path / name / "system").mkdir(parents=True)
+        (tmp_path / name / "system" / "controlDict").write_text(
+            "FoamFile { format ascii; class dictionary; object controlDict; }\n"
+            f"application {app};\nstartTime 685;\ndeltaT 5;\nendTime 835;\n")
+        cases[app] = (tmp_path / name, {"X": name})
+    per_instruction = {"granularPimpleFoam": 12, "pimpleFoam": 10}
+    calls = []
+
+    def run(cmd, case, out_log, solver_logs, label, reporter, budget, extra_env=None):
+        cd = FoamFile(case / "system" / "controlDict")
+        steps = round((float(cd["endTime"]) - float(cd["startTime"])) / float(cd["deltaT"]))
+        calls.append((cmd, case.name, steps, extra_env))
+        count = 1000 + per_instruction[cmd[-1]] * steps
+        out_log.write_text(f"End\n==4242== \n==4242== I   refs:      {count:,}\n")
+        return 0, 1.0, None
+
+    monkeypatch.setattr(bm, "_run_watched", run)
+    monkeypatch.setattr(bm.shutil, "which", lambda name: "/usr/bin/" + name)
+    reporter = bm.Reporter(io.StringIO())
+    out = bm.instructions_per_step(cases, 5, 30, reporter)
+    assert out["per_step"] == {"granularPimpleFoam": 12.0, "pimpleFoam": 10.0}
+    assert out["ratios"] == {"pimpleFoam": 1.2} and not out["errors"]
+    assert [(c[1], c[2], c[3]) for c in calls] == [
+        ("g-callgrind-5", 5, {"X": "g"}), ("g-callgrind-30", 30, {"X": "g"}),
+        ("n-callgrind-5", 5, {"X": "n"}), ("n-callgrind-30", 30, {"X": "n"})]
+    assert all(tuple(c[0][:len(bm.CALLGRIND)]) == bm.CALLGRIND for c in calls)
+    # the cases themselves are left as they were
+    assert FoamFile(tmp_path / "g" / "system" / "controlDict")["endTime"] == 835
+    table = bm.format_table({"mesh": "standard", "overhead": {"instructions": out}})
+    assert ("instructions per step (callgrind, steps 6-30): granularPimpleFoam 0.0 M, "
+            "pimpleFoam 0.0 M; granularPimpleFoam over pimpleFoam 1.2") in table
+
+    def fails(cmd, case, out_log, *args, **kwargs):
+        out_log.write_text("--> FOAM FATAL ERROR: something\n")
+        return 1, 1.0, None
+
+    monkeypatch.setattr(bm, "_run_watched", fails)
+    out = bm.instructions_per_step(cases, 5, 30, reporter)
+    assert out["per_step"] == {} and set(out["errors"]) == {"granularPimpleFoam", "pimpleFoam"}
+    monkeypatch.setattr(bm.shutil, "which", lambda name: None)
+    assert "valgrind not found" in bm.instructions_per_step(cases, 5, 30, reporter)["note"]
