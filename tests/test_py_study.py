@@ -290,6 +290,28 @@ def test_before_allrun_refuses_a_finished_case_and_resumes_a_killed_one(tmp_path
         before_allrun(ended)
 
 
+
+def test_before_allrun_refuses_another_mesh_for_a_resume(tmp_path):
+    """./Allrun -mesh standard in a case interrupted on its coarse mesh would
+    resume on the coarse mesh (the resume keeps it): refused, with nothing
+    changed; the same -mesh, or none, resumes."""
+    from granularfoam.sweep import before_allrun, main
+    v = Variant("c")
+    for name, mesh in (("other", "standard"), ("same", "coarse"), ("none", None)):
+        case = _fake_case(tmp_path / name, v, "killed")
+        (case / "geometry.json").write_text(json.dumps(
+            {"resolution": {"n_radial": 15, "name": "coarse"}}))
+        if name == "other":
+            with pytest.raises(ValueError, match=r"interrupted on its coarse mesh "
+                                                 r"\(geometry\.json\), which a resume keeps: "
+                                                 r"-mesh standard would be ignored"):
+                before_allrun(case, mesh)
+            assert main(["--before-allrun", str(case), "--mesh", mesh]) == 1
+            assert (case / "log.granularPimpleFoam.run").exists()    # left as it was
+        else:
+            assert before_allrun(case, mesh).startswith(f"resuming {case.resolve()}")
+
+
 def test_tutorial_allrun_refuses_a_finished_case_and_a_misspelt_mesh(tmp_path):
     """The silo tutorial's Allrun, run again in a case that ran to its end,
     stops with the reason (it had exited 0, doing nothing); a misspelt -mesh

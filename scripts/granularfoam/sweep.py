@@ -240,7 +240,18 @@ def resume_case(case: str | Path) -> str:
     return "; ".join(done)
 
 
-def before_allrun(case: str | Path) -> str | None:
+def meshed_resolution(case: str | Path) -> str | None:
+    """The name of the resolution a case was meshed at (geometry.json's
+    resolution), or None without one."""
+    try:
+        res = json.loads((Path(case) / "geometry.json").read_text()).get("resolution")
+    except (OSError, ValueError, AttributeError):
+        return None
+    name = res.get("name") if isinstance(res, dict) else res
+    return name if isinstance(name, str) and name != "custom" else None
+
+
+def before_allrun(case: str | Path, mesh: str | None = None) -> str | None:
     """What a tutorial's Allrun does with a case that has run before (it
     calls this first, through ``python -m granularfoam.sweep --before-allrun``):
     a finished case is refused (ValueError: OpenFOAM's runApplication would
@@ -248,8 +259,10 @@ def before_allrun(case: str | Path) -> str | None:
     its last complete write (:func:`resume_case`; the message says from
     where); a new one is left as it is (None).  Refused too: a case
     interrupted in a later stage than the solver run (a log other than the
-    run's), and one whose solver run ended but whose Allrun failed after
-    it (reconstructPar): the Allrun would skip their steps again."""
+    run's), one whose solver run ended but whose Allrun failed after
+    it (reconstructPar): the Allrun would skip their steps again; and a
+    half-finished one given a ``mesh`` (the Allrun's -mesh) other than the
+    one it was meshed at, which a resume would ignore."""
     case = Path(case).resolve()
     if is_finished(case):
         raise ValueError(f"{case} has run to its end before ({FINAL_LOG}): ./Allclean "
@@ -270,6 +283,12 @@ def before_allrun(case: str | Path) -> str | None:
         raise ValueError(f"{case}: its solver run ended ({ended[0]}) but the Allrun "
                          "failed after it (see its other logs): ./Allclean it first to "
                          "run it again from the start")
+    meshed = meshed_resolution(case)
+    if mesh is not None and meshed is not None and mesh != meshed:
+        raise ValueError(f"{case} was interrupted on its {meshed} mesh (geometry.json), "
+                         f"which a resume keeps: -mesh {mesh} would be ignored.  Run "
+                         f"./Allrun without -mesh to resume it, or ./Allclean it first "
+                         f"to run it on the {mesh} mesh")
     return f"resuming {case} ({resume_case(case)}); its mesh is kept"
 
 
@@ -554,9 +573,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                                             "a finished case, resume a half-finished one "
                                             "from its last complete write.")
     p.add_argument("--before-allrun", type=Path, metavar="CASE", required=True)
+    p.add_argument("--mesh", default=None,
+                   help="the Allrun's -mesh, if given: a half-finished case meshed "
+                        "at another resolution is refused")
     args = p.parse_args(argv)
     try:
-        what = before_allrun(args.before_allrun)
+        what = before_allrun(args.before_allrun, args.mesh)
     except ValueError as e:
         print(f"Allrun: {e}", file=sys.stderr)
         return 1
