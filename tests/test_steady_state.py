@@ -336,3 +336,45 @@ def test_forces_patch_matching_no_patch_is_named(case_dir):
     assert "patches: rigth matches no boundary patch of the mesh" in proc.stdout, \
         proc.stdout[-1500:]
     assert "system/controlDict.functions.forcesWalls" in proc.stdout
+
+
+def test_a_restart_continues_the_checks_of_the_write(case_dir):
+    """Stopped at a write (t = 10) and restarted with startFrom latestTime,
+    the run checks on the same times against the same reference as the
+    uninterrupted run (the reference is kept with the write, in
+    uniform/functionObjects/functionObjectProperties) and ends at the same
+    time; without that state the checks start again one interval after the
+    restart, on other times."""
+    def column(name: str, end_time: float) -> Path:
+        case = _column(case_dir, name, end_time=end_time, interval=3)
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["writeInterval"] = 10
+        return case
+
+    full = _run(column("full", 120))
+    checks_full, end_full = _checks_and_end(full)
+    times_full = [float(t) for t in re.findall(r"^Time = (\S+)\n(?:(?!^Time =).*\n)*?"
+                                               r".*steady check:", full, re.M)]
+    for name, keep in (("restarted", True), ("lost", False)):
+        case = column(name, 10)
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["functions"]["steadyState"]["conditions"]["steady"]["failAtEnd"] = False
+        _run(case)
+        state = case / "10" / "uniform" / "functionObjects" / "functionObjectProperties"
+        assert "refTime" in state.read_text()
+        if not keep:
+            state.unlink()
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["startFrom"] = "latestTime"
+            cd["endTime"] = 120
+            cd["functions"]["steadyState"]["conditions"]["steady"]["failAtEnd"] = True
+        out = _run(case)
+        checks, end = _checks_and_end(out)
+        if keep:
+            assert "the reference of t = 10 from the write; the next check at t = 13" in out
+            assert end == end_full
+            after = [c for c, t in zip(checks_full, times_full) if t > 10]
+            assert checks == pytest.approx(after, rel=1e-9)
+        else:
+            assert "from the write" not in out
+            assert end != end_full

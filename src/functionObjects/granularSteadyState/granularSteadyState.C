@@ -414,7 +414,8 @@ Foam::functionObjects::runTimeControls::granularSteadyState::granularSteadyState
     lastRatio_(-1),
     ratioFloor_(0),
     settle_(0),
-    lastCheck_()
+    lastCheck_(),
+    restored_(false)
 {
     // Every keyword known: a misspelt optional one (extrapolate, failAtEnd)
     // would fall back to its default without a word
@@ -507,6 +508,71 @@ Foam::functionObjects::runTimeControls::granularSteadyState::granularSteadyState
 }
 
 
+void Foam::functionObjects::runTimeControls::granularSteadyState::storeState()
+{
+    dictionary& dict = conditionDict();
+    wordList patches(patchIDs_.size());
+    forAll(patchIDs_, i)
+    {
+        patches[i] = mesh_.boundary()[patchIDs_[i]].name();
+    }
+    dict.set("patches", patches);
+    dict.set("refTime", refTime_);
+    dict.set("refIndex", refIndex_);
+    dict.set("ref", ref_);
+    dict.set("lastChange", lastChange_);
+    dict.set("lastRatio", lastRatio_);
+    dict.set("ratioFloor", ratioFloor_);
+    dict.set("settle", settle_);
+    dict.set("lastCheck", lastCheck_);
+}
+
+
+void Foam::functionObjects::runTimeControls::granularSteadyState::restoreState()
+{
+    restored_ = true;
+    const dictionary& dict = conditionDict();
+    if (mesh_.data::found("steadyExtrapolation") || !dict.found("ref"))
+    {
+        return;
+    }
+
+    // The same walls with the same faces on this rank, on every rank
+    const wordList patches(dict.get<wordList>("patches"));
+    const List<scalarField> ref(dict.get<List<scalarField>>("ref"));
+    const scalar refTime = dict.get<scalar>("refTime");
+    bool same =
+        patches.size() == patchIDs_.size()
+     && ref.size() == patchIDs_.size()
+     && refTime >= 0
+     && refTime <= mesh_.time().value();
+    for (label i = 0; same && i < patchIDs_.size(); ++i)
+    {
+        const fvPatch& patch = mesh_.boundary()[patchIDs_[i]];
+        same = patches[i] == patch.name() && ref[i].size() == patch.size();
+    }
+    reduce(same, andOp<bool>());
+    if (!same)
+    {
+        Info<< type() << " " << name() << ": the write's state is not of"
+            << " these walls; the checks start again" << endl;
+        return;
+    }
+
+    ref_ = ref;
+    refTime_ = refTime;
+    refIndex_ = dict.get<label>("refIndex");
+    lastChange_ = dict.get<scalar>("lastChange");
+    lastRatio_ = dict.get<scalar>("lastRatio");
+    ratioFloor_ = dict.get<scalar>("ratioFloor");
+    settle_ = dict.get<label>("settle");
+    lastCheck_ = dict.get<string>("lastCheck");
+    Info<< type() << " " << name() << ": the reference of t = " << refTime_
+        << " from the write; the next check at t = " << refTime_ + interval_
+        << endl;
+}
+
+
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
 bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
@@ -523,6 +589,11 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
     if (t < after_ - halfStep)
     {
         return notSteady();
+    }
+
+    if (!restored_)
+    {
+        restoreState();
     }
 
     const volScalarField& sigmaN =
@@ -721,6 +792,7 @@ bool Foam::functionObjects::runTimeControls::granularSteadyState::apply()
     }
     refTime_ = t;
     refIndex_ = time.timeIndex();
+    storeState();
 
     return notSteady();
 }

@@ -81,9 +81,14 @@ Description
     forces object may instead have executeControl none: the condition then
     executes it at each of its checks, and its postProcessing/ file has a
     line per check instead of per time step (a steady iteration, where the
-    forces of every iteration cost 6% of the run, uses this).  The reference profile is
-    kept in memory: after a restart the first check is one interval after
-    the restart time.
+    forces of every iteration cost 6% of the run, uses this).  The reference
+    profile and the checks' history are kept with each write (the
+    condition's entry in uniform/functionObjects/functionObjectProperties):
+    a transient restarted from a write checks on the same times against the
+    same reference as the run it continues.  A write without that state
+    (an older one, or one decomposed or reconstructed, whose walls have
+    other faces) and a steady iteration that extrapolates start again: the
+    first check is then one interval after the restart.
 
 Usage
     Example (system/controlDict), with the function objects it reads:
@@ -284,6 +289,9 @@ class granularSteadyState
         //- The last check, for the message at the end
         string lastCheck_;
 
+        //- Whether the state of a restart was looked for
+        bool restored_;
+
 
     // Private Member Functions
 
@@ -323,6 +331,16 @@ class granularSteadyState
 
         //- At the end time without the steady state: error or message
         bool notSteady();
+
+        //- The reference and the check history into the condition's
+        //  dictionary, which the write times keep
+        //  (uniform/functionObjects/functionObjectProperties)
+        void storeState();
+
+        //- At the first check of a run: the state of the write it started
+        //  from, if that has one for these walls and the solver does not
+        //  extrapolate (a steady iteration settles after a restart instead)
+        void restoreState();
 
         //- No copy construct
         granularSteadyState(const granularSteadyState&) = delete;
