@@ -1316,20 +1316,13 @@ class Benchmark:
 
     def _state(self) -> tuple[Path, str] | None:
         """A developed state on the main mesh: the latest complete write of
-        the 1-rank tutorial run (run now, to the end of its start-up stage,
-        if the other parts did not run it)."""
+        the 1-rank tutorial run to steady (run now if the other parts did
+        not run it, so that the overhead is measured on the same state
+        whichever parts run; --quick: to its end time)."""
         key = f"{self.s.mesh}/default-np1"
         if key not in self.runs:
-            params = read_case_parameters(template_dir())
-            end = self._end_time() or float(params.get("startupEndTime", 0)) or None
-            if end is None:
-                end = 20 * float(FoamFile(template_dir() / "system" / "controlDict")
-                                 ["deltaT"])
-            self.r.say(f"  (state for the overhead: the tutorial run to t = {end:g} s)")
-            self.runs[key] = run_tutorial(self.workdir, self.s.mesh, 1, self.r,
-                                          end_time=end, budget=self.s.steady_budget)
-            self.save()
-        case = self.workdir / self.runs[key].case
+            self.r.say("  (state for the overhead: the tutorial run to steady)")
+        case = self.workdir / self.tutorial_run(self.s.mesh, 1).case
         t = last_complete_time(case)
         return None if t is None or float(t) <= 0 else (case, t)
 
