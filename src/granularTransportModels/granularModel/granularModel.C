@@ -289,7 +289,8 @@ void Foam::granularModel::solveThetaEqn()
             source[celli] += V[celli]*Su;
         }
     }
-    if (fvOptions.appliesToField(theta.name()))
+    const bool thetaOptions = fvOptions.appliesToField(theta.name());
+    if (thetaOptions)
     {
         thetaEqn -= fvOptions(theta);
     }
@@ -352,7 +353,7 @@ void Foam::granularModel::solveThetaEqn()
 
     // The solve evaluated the boundary conditions with these cell values,
     // unless the floor or an fvOption changed them since
-    if (nFloor || fvOptions.appliesToField(theta.name()))
+    if (nFloor || thetaOptions)
     {
         theta.correctBoundaryConditions();
     }
