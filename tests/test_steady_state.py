@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from foamlib import FoamFile
 
-from conftest import copy_case, foam, logged_force_balances
+from conftest import copy_case, foam, logged_force_balances, mpirun
 
 pytestmark = pytest.mark.skipif(shutil.which("granularPimpleFoam") is None,
                                 reason="granularPimpleFoam not built (./Allwmake)")
@@ -378,3 +378,33 @@ def test_a_restart_continues_the_checks_of_the_write(case_dir):
         else:
             assert "from the write" not in out
             assert end != end_full
+
+
+def test_a_parallel_restart_continues_the_checks_of_its_write(case_dir):
+    """On 2 ranks, stopped at t = 10 and restarted: every rank's reference
+    comes back (the properties file is read as the master's, so it holds
+    all ranks' references), and the run ends where the serial uninterrupted
+    one does."""
+    def column(name: str, end_time: float) -> Path:
+        case = _column(case_dir, name, end_time=end_time, interval=3)
+        with FoamFile(case / "system" / "controlDict") as cd:
+            cd["writeInterval"] = 10
+        return case
+
+    _, end_full = _checks_and_end(_run(column("full", 120)))
+    case = column("parallel", 10)
+    (case / "system" / "decomposeParDict").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
+        "numberOfSubdomains 2;\nmethod simple;\n"
+        "coeffs { n (2 1 1); }\nsimpleCoeffs { n (2 1 1); delta 0.001; }\n")
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["functions"]["steadyState"]["conditions"]["steady"]["failAtEnd"] = False
+    foam("decomposePar", case)
+    mpirun(2, "granularPimpleFoam", case)
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["startFrom"] = "latestTime"
+        cd["endTime"] = 120
+        cd["functions"]["steadyState"]["conditions"]["steady"]["failAtEnd"] = True
+    out = mpirun(2, "granularPimpleFoam", case, log="log.restart").stdout
+    assert "the reference of t = 10 from the write; the next check at t = 13" in out
+    assert _checks_and_end(out)[1] == end_full

@@ -516,10 +516,16 @@ void Foam::functionObjects::runTimeControls::granularSteadyState::storeState()
     {
         patches[i] = mesh_.boundary()[patchIDs_[i]].name();
     }
+    // Every rank's reference, the same on every rank: the properties
+    // dictionary is read as a global file (the master's) on a restart
+    List<List<scalarField>> refs(Pstream::nProcs());
+    refs[Pstream::myProcNo()] = ref_;
+    Pstream::gatherList(refs);
+    Pstream::scatterList(refs);
     dict.set("patches", patches);
     dict.set("refTime", refTime_);
     dict.set("refIndex", refIndex_);
-    dict.set("ref", ref_);
+    dict.set("ref", refs);
     dict.set("lastChange", lastChange_);
     dict.set("lastRatio", lastRatio_);
     dict.set("ratioFloor", ratioFloor_);
@@ -532,20 +538,43 @@ void Foam::functionObjects::runTimeControls::granularSteadyState::restoreState()
 {
     restored_ = true;
     const dictionary& dict = conditionDict();
-    if (mesh_.data::found("steadyExtrapolation") || !dict.found("ref"))
+    // Asked of every rank before any returns: the reduce below needs them
+    // all
+    if
+    (
+        mesh_.data::found("steadyExtrapolation")
+     || !returnReduce(dict.found("ref"), orOp<bool>())
+    )
     {
         return;
     }
 
-    // The same walls with the same faces on this rank, on every rank
-    const wordList patches(dict.get<wordList>("patches"));
-    const List<scalarField> ref(dict.get<List<scalarField>>("ref"));
-    const scalar refTime = dict.get<scalar>("refTime");
-    bool same =
-        patches.size() == patchIDs_.size()
-     && ref.size() == patchIDs_.size()
-     && refTime >= 0
-     && refTime <= mesh_.time().value();
+    // The same walls with the same faces on this rank, on every rank, and
+    // written by as many ranks
+    wordList patches;
+    List<scalarField> ref;
+    scalar refTime = -1;
+    bool same = dict.found("ref");
+    if (same)
+    {
+        patches = dict.get<wordList>("patches");
+        const List<List<scalarField>> refs
+        (
+            dict.get<List<List<scalarField>>>("ref")
+        );
+        same = refs.size() == Pstream::nProcs();
+        if (same)
+        {
+            ref = refs[Pstream::myProcNo()];
+        }
+        refTime = dict.get<scalar>("refTime");
+        same =
+            same
+         && patches.size() == patchIDs_.size()
+         && ref.size() == patchIDs_.size()
+         && refTime >= 0
+         && refTime <= mesh_.time().value();
+    }
     for (label i = 0; same && i < patchIDs_.size(); ++i)
     {
         const fvPatch& patch = mesh_.boundary()[patchIDs_[i]];

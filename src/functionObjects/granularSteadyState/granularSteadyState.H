@@ -85,10 +85,12 @@ Description
     profile and the checks' history are kept with each write (the
     condition's entry in uniform/functionObjects/functionObjectProperties):
     a transient restarted from a write checks on the same times against the
-    same reference as the run it continues.  A write without that state
-    (an older one, or one decomposed or reconstructed, whose walls have
-    other faces) and a steady iteration that extrapolates start again: the
-    first check is then one interval after the restart.
+    same reference as the run it continues, serially or on the same number
+    of ranks (the entry holds every rank's reference: the file is read as
+    the master's).  A write without that state (an older one, or one
+    decomposed or reconstructed since, on another number of ranks) and a
+    steady iteration that extrapolates start again: the first check is then
+    one interval after the restart.
 
 Usage
     Example (system/controlDict), with the function objects it reads:
