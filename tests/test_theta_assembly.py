@@ -10,10 +10,8 @@ tutorials' the assembled one, tests/cases' the operators."""
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +19,7 @@ import pytest
 from foamlib import FoamCase, FoamFile
 
 from conftest import REPO, foam, mpirun
+from granularfoam.run import STEADY_DICTS, _expand
 
 TUTORIAL = REPO / "tutorials" / "granularPimpleFoam" / "silo"
 ASSEMBLED = "theta equation: assembled in one pass"
@@ -39,13 +38,9 @@ def _silo(dest: Path, steady: bool = False, debug: bool = True) -> Path:
     foam(["granularfoam-mesh", ".", "--resolution", "coarse"], case, log="log.mesh")
     shutil.copytree(case / "0.orig", case / "0")
     if steady:
-        for name in ("controlDict", "fvSchemes", "fvSolution"):
-            # as the Allrun does it: the expanded dictionary is standard output
-            # (PWD the case, or OpenFOAM warns about it on standard output)
-            out = subprocess.run(["foamDictionary", "-expand", f"system/{name}.steady"],
-                                 cwd=case, env={**os.environ, "PWD": str(case)},
-                                 capture_output=True, text=True, check=True)
-            (case / "system" / name).write_text(out.stdout)
+        # the expanded steady dictionaries in place, as the Allrun's -steady
+        for name in STEADY_DICTS:
+            (case / "system" / name).write_text(_expand(case / "system" / f"{name}.steady"))
     with FoamFile(case / "system" / "controlDict") as cd:
         cd["startFrom"] = "startTime"
         cd["startTime"] = 0

@@ -471,6 +471,18 @@ def case_geometry(case: str | Path) -> SiloGeometry:
     return SiloGeometry.from_json(path)
 
 
+def case_resolution(case: str | Path) -> str | None:
+    """The name of the resolution a case was meshed at (its geometry.json's
+    resolution), or None without one."""
+    import json
+    try:
+        res = json.loads((Path(case) / GEOMETRY_FILE).read_text()).get("resolution")
+    except (OSError, ValueError, AttributeError):
+        return None
+    name = res.get("name") if isinstance(res, dict) else None
+    return name if isinstance(name, str) and name != "custom" else None
+
+
 def require_hopper_silo(case: str | Path, tool: str, axisymmetric: bool = False) -> None:
     """ValueError if the case is the flat-bottomed silo (geometry.json kind
     flatSilo), whose walls are a bin and a floor, not a bin and a hopper:

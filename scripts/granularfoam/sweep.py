@@ -51,8 +51,8 @@ from typing import Any, Callable, Mapping, Sequence, TextIO
 from foamlib import FoamFile
 
 from . import checks
-from .case import (GENERATED, copy_template, read_case_parameters, template_dir,
-                   write_case_parameters, write_control, write_top_inflow)
+from .case import (GENERATED, case_resolution, copy_template, read_case_parameters,
+                   template_dir, write_case_parameters, write_control, write_top_inflow)
 from .geometry import SiloGeometry
 from .foam import STEADY_CHECK, case_env, duration
 from .run import LogMonitor, Progress
@@ -240,17 +240,6 @@ def resume_case(case: str | Path) -> str:
     return "; ".join(done)
 
 
-def meshed_resolution(case: str | Path) -> str | None:
-    """The name of the resolution a case was meshed at (geometry.json's
-    resolution), or None without one."""
-    try:
-        res = json.loads((Path(case) / "geometry.json").read_text()).get("resolution")
-    except (OSError, ValueError, AttributeError):
-        return None
-    name = res.get("name") if isinstance(res, dict) else res
-    return name if isinstance(name, str) and name != "custom" else None
-
-
 def before_allrun(case: str | Path, mesh: str | None = None) -> str | None:
     """What a tutorial's Allrun does with a case that has run before (it
     calls this first, through ``python -m granularfoam.sweep --before-allrun``):
@@ -283,7 +272,7 @@ def before_allrun(case: str | Path, mesh: str | None = None) -> str | None:
         raise ValueError(f"{case}: its solver run ended ({ended[0]}) but the Allrun "
                          "failed after it (see its other logs): ./Allclean it first to "
                          "run it again from the start")
-    meshed = meshed_resolution(case)
+    meshed = case_resolution(case)
     if mesh is not None and meshed is not None and mesh != meshed:
         raise ValueError(f"{case} was interrupted on its {meshed} mesh (geometry.json), "
                          f"which a resume keeps: -mesh {mesh} would be ignored.  Run "
